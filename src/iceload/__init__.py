@@ -1,0 +1,25 @@
+"""iceload: ice loads on marine structures by SPH.
+
+Public API::
+
+    case = iceload.load_case("paper-smooth").with_overrides({"ice.spacing": 0.25})
+    result = iceload.run(case, out_dir="results/x")
+    result.loads["Fx"], result.summary["peak_horizontal_force"]
+"""
+from ._version import __version__
+from .config import CaseConfig, load_case
+from .errors import CaseError, IceloadError, SimulationBlowup
+
+version = __version__
+
+
+def run(case, out_dir="results/run", progress=False, threads=None):
+    """Run a case (CaseConfig, built-in name or path) and return a RunResult."""
+    from .run.runner import run_case
+    if not isinstance(case, CaseConfig):
+        case = load_case(case)
+    return run_case(case, out_dir, progress=progress, threads=threads)
+
+
+__all__ = ["CaseConfig", "CaseError", "IceloadError", "SimulationBlowup", "__version__",
+           "load_case", "run", "version"]

@@ -1,0 +1,103 @@
+"""Command line: iceload run | validate | cases | info.
+
+User errors (bad case, bad override, missing file) print one line and exit 2; a numerical
+blow-up prints its message and exits 3; everything written until then is kept.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .errors import CaseError, IceloadError, SimulationBlowup
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="iceload", description="Ice loads on marine structures by SPH.")
+    sub = p.add_subparsers(dest="command")
+    r = sub.add_parser("run", help="run a case (default: the built-in demo)")
+    r.add_argument("case", nargs="?", default="demo", help="TOML file or built-in case name")
+    r.add_argument("--out", default=None, help="output directory (default results/<case name>)")
+    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a case key, e.g. --set ice.spacing=0.25 (repeatable)")
+    r.add_argument("--threads", type=int, default=None, help="number of threads")
+    r.add_argument("--quiet", action="store_true", help="no progress display")
+    v = sub.add_parser("validate", help="print the resolved case or a clear error")
+    v.add_argument("case")
+    v.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    sub.add_parser("cases", help="list the built-in cases")
+    sub.add_parser("info", help="version, numba, threads, cache location")
+    return p
+
+
+def _load(args):
+    from .config import load_case, parse_override
+    overrides = dict(parse_override(s) for s in args.overrides)
+    return load_case(args.case, overrides)
+
+
+def _cmd_run(args) -> int:
+    from .run.runner import run_case
+    case = _load(args)
+    out = args.out or f"results/{case.case.name}"
+    if args.threads is not None and args.threads < 1:
+        raise CaseError(f"--threads = {args.threads}: must be >= 1")
+    if not args.quiet:
+        print(f"iceload: {case.case.name}, {case.method.name.value}, spacing "
+              f"{case.ice.spacing:g} m, {case.time.end:g} s -> {out}", file=sys.stderr)
+    result = run_case(case, out, progress=not args.quiet, threads=args.threads)
+    s = result.summary
+    if not args.quiet:
+        print(f"peak horizontal load {s['peak_horizontal_force'] / 1e6:.3f} MN at "
+              f"t = {s['time_of_peak']:.4f} s; {s['particles']} particles, {s['steps']} steps, "
+              f"{s['wall_time_s']:.1f} s wall; results in {out}")
+    return 0 if s["status"] == "completed" else 1
+
+
+def _cmd_validate(args) -> int:
+    from .config import case_to_toml
+    print(case_to_toml(_load(args)), end="")
+    return 0
+
+
+def _cmd_cases(args) -> int:
+    from .config import builtin_cases
+    for name, line in builtin_cases().items():
+        print(f"{name:16s} {line}")
+    return 0
+
+
+def _cmd_info(args) -> int:
+    import numba
+    import numpy
+
+    from . import __version__
+    print(f"iceload {__version__}")
+    print(f"numpy {numpy.__version__}, numba {numba.__version__}")
+    print(f"threads {numba.get_num_threads()} (threading layer: {numba.config.THREADING_LAYER})")
+    print(f"numba cache: {numba.config.CACHE_DIR or 'next to the package sources (__pycache__)'}")
+    return 0
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    commands = {"run": _cmd_run, "validate": _cmd_validate, "cases": _cmd_cases, "info": _cmd_info}
+    if args.command is None:
+        args = _parser().parse_args(["run", *(argv or [])])
+    try:
+        return commands[args.command](args)
+    except CaseError as exc:
+        print(f"iceload: error: {exc}", file=sys.stderr)
+        return 2
+    except SimulationBlowup as exc:
+        print(f"iceload: simulation blew up: {exc}", file=sys.stderr)
+        return 3
+    except IceloadError as exc:
+        print(f"iceload: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"iceload: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""TOML case files -> validated, frozen CaseConfig; ``--set key=value`` overrides."""
+from __future__ import annotations
+
+import copy
+import tomllib
+from enum import Enum
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import tomli_w
+from pydantic import ValidationError
+
+from ..errors import CaseError
+from .schema import CaseConfig
+
+_BUILTIN_PACKAGE = "iceload.config.cases"
+
+
+def builtin_cases() -> dict[str, str]:
+    """Name -> one-line description of every built-in case."""
+    out = {}
+    for entry in sorted(resources.files(_BUILTIN_PACKAGE).iterdir(), key=lambda p: p.name):
+        if entry.name.endswith(".toml"):
+            text = entry.read_text()
+            first = text.splitlines()[0] if text else ""
+            out[entry.name[:-5]] = first.lstrip("# ").strip()
+    return out
+
+
+def _read_source(name_or_path: str | Path) -> dict[str, Any]:
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.exists():
+        if not path.is_file():
+            raise CaseError(f"case file {str(path)!r} does not exist")
+        text = path.read_text()
+        origin = str(path)
+    else:
+        names = builtin_cases()
+        if str(name_or_path) not in names:
+            raise CaseError(f"case {str(name_or_path)!r} is neither a file nor a built-in case "
+                            f"(built-in: {', '.join(names)})")
+        text = resources.files(_BUILTIN_PACKAGE).joinpath(f"{name_or_path}.toml").read_text()
+        origin = f"built-in case {name_or_path!r}"
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{origin}: not valid TOML ({exc})") from None
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """``"ice.spacing=0.25"`` -> ``("ice.spacing", 0.25)``; the value is read as TOML, else a string."""
+    if "=" not in text:
+        raise CaseError(f"--set {text!r}: expected KEY=VALUE, e.g. ice.spacing=0.25")
+    key, raw = (s.strip() for s in text.split("=", 1))
+    if not key:
+        raise CaseError(f"--set {text!r}: empty key")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a copy of the nested case dict with dotted-key overrides set."""
+    data = copy.deepcopy(data)
+    for dotted, value in overrides.items():
+        parts = dotted.split(".")
+        node = data
+        for part in parts[:-1]:
+            nxt = node.setdefault(part, {})
+            if not isinstance(nxt, dict):
+                raise CaseError(f"{dotted} = {value!r}: {part!r} is a value, not a section")
+            node = nxt
+        node[parts[-1]] = value
+    return data
+
+
+def _format_error(exc: ValidationError, data: Mapping[str, Any]) -> str:
+    err = exc.errors()[0]
+    loc = [str(p) for p in err["loc"] if not str(p).startswith("function-")]
+    key = ".".join(loc)
+    msg = err["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    if err["type"] == "extra_forbidden":
+        section = ".".join(loc[:-1]) or "the top level"
+        return f"{key}: unknown key in {section} (check the spelling; see 'iceload validate demo')"
+    if not key:
+        return msg
+    if "=" in msg.split(":")[0]:          # our own validators already name key and value
+        return msg
+    value = err.get("input")
+    if isinstance(value, dict):
+        return f"{key}: {msg}"
+    return f"{key} = {value!r}: {msg}"
+
+
+def validate_case(data: Mapping[str, Any]) -> CaseConfig:
+    try:
+        return CaseConfig.model_validate(data)
+    except ValidationError as exc:
+        raise CaseError(_format_error(exc, data)) from None
+
+
+def load_case(name_or_path: str | Path = "demo",
+              overrides: Mapping[str, Any] | None = None) -> CaseConfig:
+    """Load a built-in case by name or a TOML file by path, apply overrides, validate."""
+    data = _read_source(name_or_path)
+    if overrides:
+        data = apply_overrides(data, overrides)
+    return validate_case(data)
+
+
+def case_to_dict(case: CaseConfig) -> dict[str, Any]:
+    def plain(obj: Any) -> Any:
+        if isinstance(obj, Enum):
+            return obj.value
+        if isinstance(obj, dict):
+            return {k: plain(v) for k, v in obj.items()}
+        if isinstance(obj, (list, tuple)):
+            return [plain(v) for v in obj]
+        return obj
+    return plain(case.model_dump(mode="python"))
+
+
+def case_to_toml(case: CaseConfig) -> str:
+    """The fully resolved case as TOML (enough to rerun it exactly)."""
+    return tomli_w.dumps(case_to_dict(case))
+
+
+def with_overrides(case: CaseConfig, overrides: Mapping[str, Any]) -> CaseConfig:
+    return validate_case(apply_overrides(case_to_dict(case), overrides))

@@ -1,0 +1,190 @@
+"""Case schema: frozen, validated configuration (pydantic v2).
+
+Every section forbids unknown keys; values are range-checked; choices are Enums.
+Defaults are the study's values (Filatov 2022, PHYSICS.md section 1), so a case file
+holds only what differs. Units are SI throughout.
+"""
+from __future__ import annotations
+
+import math
+from enum import Enum
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, use_enum_values=False,
+                              validate_default=True)
+
+
+class MethodName(str, Enum):
+    SYMMETRIC = "symmetric"
+    TOTAL_LAGRANGIAN = "total_lagrangian"
+    MLS = "mls"
+    FEM = "fem"
+
+
+class KernelName(str, Enum):
+    CUBIC = "cubic"
+    QUARTIC = "quartic"
+
+
+class FailedParticles(str, Enum):
+    KEEP = "keep"
+    ZERO_STRESS = "zero_stress"
+    REMOVE = "remove"
+    PRESSURE_ONLY = "pressure_only"
+
+
+class StructureShape(str, Enum):
+    CYLINDER = "cylinder"
+    PYRAMIDS = "pyramids"
+    RING = "ring"
+    MESH = "mesh"
+
+
+class StructureModel(str, Enum):
+    RIGID = "rigid"
+    BEAM = "beam"
+
+
+class CaseSection(_Section):
+    name: str = "case"
+    dimension: int = Field(3, description="3 (the product) or 2 (plane strain)")
+
+    @field_validator("dimension")
+    @classmethod
+    def _dim(cls, v: int) -> int:
+        if v not in (2, 3):
+            raise ValueError("must be 2 (plane strain) or 3")
+        return v
+
+
+class TimeSection(_Section):
+    end: float = Field(1.0, gt=0.0, description="simulated time, s")
+    cfl: float = Field(0.3, gt=0.0, le=1.0, description="dt = cfl * min h/(c+|v|)")
+    output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
+    snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
+    max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
+
+
+class MethodSection(_Section):
+    name: MethodName = MethodName.SYMMETRIC
+    kernel: KernelName = KernelName.CUBIC
+    smoothing_factor: float = Field(
+        1.2, ge=1.0, le=2.0,
+        description="h = smoothing_factor * spacing for the cubic kernel (support 2h); "
+                    "the quartic kernel (support h) uses twice that h so the support is the same")
+    failed_particles: FailedParticles = FailedParticles.ZERO_STRESS
+    failed_contact: bool = True
+    viscosity_alpha: float = Field(0.06, ge=0.0, description="Monaghan linear coefficient (LS-DYNA Q2)")
+    viscosity_beta: float = Field(1.5, ge=0.0, description="Monaghan quadratic coefficient (LS-DYNA Q1)")
+    artificial_stress: float = Field(0.0, ge=0.0, le=1.0, description="Gray et al. epsilon (0 = off)")
+    artificial_stress_exponent: float = Field(4.0, gt=0.0)
+    neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
+
+
+class MaterialSection(_Section):
+    density: float = Field(900.0, gt=0.0)
+    youngs_modulus: float = Field(5.0e9, gt=0.0)
+    poisson_ratio: float = Field(0.33, gt=0.0, lt=0.5)
+    yield_stress: float = Field(2.5e6, gt=0.0, description="use a huge value for elastic ice")
+    tangent_modulus: float = Field(5.0e8, ge=0.0)
+
+    @model_validator(mode="after")
+    def _tangent(self) -> "MaterialSection":
+        if not self.tangent_modulus < self.youngs_modulus:
+            raise ValueError(
+                f"ice.material.tangent_modulus = {self.tangent_modulus:g}: must be below "
+                f"youngs_modulus = {self.youngs_modulus:g}")
+        return self
+
+
+class FailureSection(_Section):
+    max_principal_stress: float = Field(4.0e6, gt=0.0, description="Pa, tension positive; inf = off")
+    max_shear_stress: float = Field(4.0e6 / math.sqrt(3.0), gt=0.0,
+                                    description="Pa; fails at von Mises = sqrt(3) * this; inf = off")
+
+
+class IceSection(_Section):
+    length: float = Field(13.0, gt=0.0, description="m along the drift (x)")
+    width: float = Field(13.0, gt=0.0, description="m (y)")
+    thickness: float = Field(0.5, gt=0.0, description="m")
+    spacing: float = Field(0.125, gt=0.0, description="m, particle spacing")
+    drift_velocity: tuple[float, float, float] = (1.5, 0.0, 0.0)
+    gap: float = Field(0.05, ge=0.0, description="m between the ice edge and the structure's front")
+    boundary_layers: int = Field(2, ge=0, description="particle layers with the prescribed drift "
+                                                      "velocity along the back and side edges")
+    material: MaterialSection = MaterialSection()
+    failure: FailureSection = FailureSection()
+
+    @model_validator(mode="after")
+    def _resolution(self) -> "IceSection":
+        for key in ("length", "width", "thickness"):
+            if getattr(self, key) < self.spacing:
+                raise ValueError(f"ice.{key} = {getattr(self, key):g}: must be at least "
+                                 f"ice.spacing = {self.spacing:g}")
+        return self
+
+
+class EnvironmentSection(_Section):
+    gravity: float = Field(9.81, ge=0.0, description="m/s^2, acts in -z")
+    water: bool = False
+    water_density: float = Field(1025.0, gt=0.0)
+
+
+class StructureSection(_Section):
+    shape: StructureShape = StructureShape.CYLINDER
+    diameter: float = Field(2.0, gt=0.0, description="m")
+    base_z: float = Field(-10.0, description="m, fixed base; moments are taken about (0,0,base_z)")
+    top_z: float = Field(10.0, description="m, top of the column")
+    model: StructureModel = StructureModel.RIGID
+    friction: float = Field(0.01, ge=0.0, description="Coulomb coefficient ice-structure")
+
+    @model_validator(mode="after")
+    def _heights(self) -> "StructureSection":
+        if not self.base_z < 0.0 < self.top_z:
+            raise ValueError(f"structure.base_z = {self.base_z:g}, top_z = {self.top_z:g}: "
+                             "the column must cross the waterline (base_z < 0 < top_z)")
+        return self
+
+
+class ContactSection(_Section):
+    penalty_scale: float = Field(
+        1.0, gt=0.0, le=10.0,
+        description="normal stiffness k = penalty_scale * E * spacing (N/m) per particle")
+    damping: float = Field(0.1, ge=0.0, le=1.0, description="fraction of critical damping")
+    thickness: float = Field(0.5, gt=0.0, le=2.0,
+                             description="contact distance as a fraction of the spacing")
+
+
+class CaseConfig(_Section):
+    case: CaseSection = CaseSection()
+    time: TimeSection = TimeSection()
+    method: MethodSection = MethodSection()
+    ice: IceSection = IceSection()
+    environment: EnvironmentSection = EnvironmentSection()
+    structure: StructureSection = StructureSection()
+    contact: ContactSection = ContactSection()
+
+    @model_validator(mode="after")
+    def _supported(self) -> "CaseConfig":
+        if self.method.name is not MethodName.SYMMETRIC:
+            raise ValueError(f"method.name = {self.method.name.value!r}: not available yet in this "
+                             "version (allowed: 'symmetric')")
+        if self.structure.shape is not StructureShape.CYLINDER:
+            raise ValueError(f"structure.shape = {self.structure.shape.value!r}: not available yet "
+                             "in this version (allowed: 'cylinder')")
+        if self.structure.model is not StructureModel.RIGID:
+            raise ValueError(f"structure.model = {self.structure.model.value!r}: not available yet "
+                             "in this version (allowed: 'rigid')")
+        if self.case.dimension == 2 and self.environment.water:
+            raise ValueError("environment.water = true: buoyancy needs dimension = 3")
+        return self
+
+    # convenience -----------------------------------------------------------------
+    @property
+    def smoothing_length(self) -> float:
+        """h of the chosen kernel (m): cubic h = f*dx (support 2h), quartic h = 2 f dx (support h)."""
+        h = self.method.smoothing_factor * self.ice.spacing
+        return 2.0 * h if self.method.kernel is KernelName.QUARTIC else h

@@ -1,0 +1,72 @@
+"""Failure criteria and what a failed particle does (the LS-DYNA IEROD-like modes).
+
+A particle fails when its max principal stress (tension positive) reaches
+``max_principal_stress`` or its von Mises stress reaches sqrt(3) * ``max_shear_stress``.
+Modes (integer codes fixed when the solver is built, from FailedParticles):
+KEEP - flagged only; ZERO_STRESS - carries no stress, stays in the sums;
+REMOVE - no stress and leaves every SPH sum; PRESSURE_ONLY - keeps a compressive pressure
+p = max(0, p - K tr(D) dt) and no deviatoric or tensile stress.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .plasticity import von_mises
+
+KEEP = 0
+ZERO_STRESS = 1
+REMOVE = 2
+PRESSURE_ONLY = 3
+
+_CODES = {"keep": KEEP, "zero_stress": ZERO_STRESS, "remove": REMOVE,
+          "pressure_only": PRESSURE_ONLY}
+
+
+def failed_mode_code(mode) -> int:
+    return _CODES[getattr(mode, "value", mode)]
+
+
+@njit(cache=True, inline="always")
+def max_principal(s) -> float:
+    """Largest eigenvalue of a symmetric 3x3 tensor (closed form, Smith 1961)."""
+    p1 = s[0, 1] ** 2 + s[0, 2] ** 2 + s[1, 2] ** 2
+    q = (s[0, 0] + s[1, 1] + s[2, 2]) / 3.0
+    if p1 <= 1e-30 * (s[0, 0] ** 2 + s[1, 1] ** 2 + s[2, 2] ** 2 + 1e-300):
+        return max(s[0, 0], max(s[1, 1], s[2, 2]))
+    a = s[0, 0] - q
+    b = s[1, 1] - q
+    c = s[2, 2] - q
+    p2 = a * a + b * b + c * c + 2.0 * p1
+    p = math.sqrt(p2 / 6.0)
+    if p == 0.0:
+        return q
+    # det((s - qI)/p) / 2
+    det = (a * (b * c - s[1, 2] * s[1, 2]) - s[0, 1] * (s[0, 1] * c - s[1, 2] * s[0, 2])
+           + s[0, 2] * (s[0, 1] * s[1, 2] - b * s[0, 2]))
+    r = det / (2.0 * p * p * p)
+    r = min(1.0, max(-1.0, r))
+    phi = math.acos(r) / 3.0
+    return q + 2.0 * p * math.cos(phi)
+
+
+@njit(cache=True, inline="always")
+def has_failed(s, max_principal_stress, max_vm_stress) -> bool:
+    return max_principal(s) >= max_principal_stress or von_mises(s) >= max_vm_stress
+
+
+@njit(cache=True, inline="always")
+def apply_failed_mode(s, mode, p_old, trd, dt, K):
+    """Stress of a failed particle after this step's update (in place)."""
+    if mode == KEEP:
+        return
+    if mode == PRESSURE_ONLY:
+        p = max(0.0, p_old - K * trd * dt)
+        for a in range(3):
+            for b in range(3):
+                s[a, b] = -p if a == b else 0.0
+        return
+    for a in range(3):
+        for b in range(3):
+            s[a, b] = 0.0

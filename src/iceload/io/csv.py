@@ -1,0 +1,64 @@
+"""Row-by-row CSV writers (flushed after every row, so an interrupted run keeps its rows)."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+LOAD_COLUMNS = ("time", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
+ENERGY_COLUMNS = ("time", "kinetic", "internal", "plastic_work", "contact_work",
+                  "external_work", "balance_error")
+
+
+class RowWriter:
+    def __init__(self, path: Path, columns):
+        self.path = Path(path)
+        self.columns = tuple(columns)
+        self._fh = None
+        self._csv = None
+
+    def open(self):
+        self._fh = open(self.path, "w", newline="")
+        self._csv = csv.writer(self._fh)
+        self._csv.writerow(self.columns)
+        self._fh.flush()
+
+    def row(self, values):
+        self._csv.writerow([f"{float(v):.9g}" for v in values])
+        self._fh.flush()
+
+    def close(self):
+        if self._fh is not None:
+            self._fh.close()
+            self._fh = None
+
+
+class LoadsWriter(RowWriter):
+    """loads.csv: time, Fx..Mz in s, N, N m (reaction on the structure, interval means)."""
+
+    def __init__(self, out_dir):
+        super().__init__(Path(out_dir) / "loads.csv", LOAD_COLUMNS)
+
+    def write(self, frame):
+        self.row([frame.t, *frame.reaction])
+
+
+class EnergyWriter(RowWriter):
+    """energy.csv in J."""
+
+    def __init__(self, out_dir):
+        super().__init__(Path(out_dir) / "energy.csv", ENERGY_COLUMNS)
+
+    def write(self, frame):
+        e = frame.energy
+        self.row([frame.t] + [e[k] for k in ENERGY_COLUMNS[1:]])
+
+
+def read_csv(path) -> dict:
+    """Read one of our CSV files into {column: numpy array}."""
+    import numpy as np
+    data = np.genfromtxt(path, delimiter=",", names=True, ndmin=1)
+    if data.size == 0:
+        with open(path) as fh:
+            cols = fh.readline().strip().split(",")
+        return {c: np.zeros(0) for c in cols}
+    return {name: np.atleast_1d(data[name]).astype(float) for name in data.dtype.names}

@@ -1,0 +1,54 @@
+"""Material parameter records and their packing into float64 tables for compiled loops.
+
+The column indices are generated from the dataclass field order (one source of truth);
+``unpack`` inverts ``pack`` and a unit test checks the round trip.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import astuple, dataclass, fields
+
+import numpy as np
+
+from ..constitutive.elastic import lame_constants, p_wave_speed
+from ..constitutive.plasticity import plastic_modulus
+
+
+@dataclass(frozen=True)
+class IceMaterial:
+    density: float               # kg/m^3
+    shear_modulus: float         # Pa
+    bulk_modulus: float          # Pa
+    yield_stress: float          # Pa
+    plastic_modulus: float       # Pa, E E_t / (E - E_t)
+    max_principal_stress: float  # Pa, failure in tension
+    max_von_mises: float         # Pa, failure in shear (sqrt(3) * max shear)
+    sound_speed: float           # m/s, P-wave speed
+
+    @classmethod
+    def from_config(cls, mat, fail) -> "IceMaterial":
+        G, K = lame_constants(mat.youngs_modulus, mat.poisson_ratio)
+        return cls(density=mat.density, shear_modulus=G, bulk_modulus=K,
+                   yield_stress=mat.yield_stress,
+                   plastic_modulus=plastic_modulus(mat.youngs_modulus, mat.tangent_modulus),
+                   max_principal_stress=fail.max_principal_stress,
+                   max_von_mises=math.sqrt(3.0) * fail.max_shear_stress,
+                   sound_speed=p_wave_speed(mat.youngs_modulus, mat.poisson_ratio, mat.density))
+
+    def pack(self) -> np.ndarray:
+        return np.array(astuple(self), dtype=np.float64)
+
+    @classmethod
+    def unpack(cls, table: np.ndarray) -> "IceMaterial":
+        return cls(*(float(v) for v in table))
+
+
+_COLUMNS = {f.name: k for k, f in enumerate(fields(IceMaterial))}
+MAT_DENSITY = _COLUMNS["density"]
+MAT_G = _COLUMNS["shear_modulus"]
+MAT_K = _COLUMNS["bulk_modulus"]
+MAT_YIELD = _COLUMNS["yield_stress"]
+MAT_EP = _COLUMNS["plastic_modulus"]
+MAT_FAIL_P1 = _COLUMNS["max_principal_stress"]
+MAT_FAIL_VM = _COLUMNS["max_von_mises"]
+MAT_C = _COLUMNS["sound_speed"]

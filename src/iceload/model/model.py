@@ -1,0 +1,96 @@
+"""Model (what does not change during a run), State (what does) and Control (prescribed at t)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .materials import IceMaterial
+
+
+@dataclass(frozen=True)
+class Model:
+    dim: int
+    kernel: int                  # kernel code (sph.kernels)
+    h: float                     # smoothing length of the kernel (m)
+    support: float               # kernel support radius (m)
+    dt_length: float             # length in the CFL rule: support / 2 (cubic-equivalent h)
+    spacing: float               # m
+    position0: np.ndarray        # (N, 3) reference positions
+    mass: np.ndarray             # (N,) kg (per metre of depth in 2D)
+    density0: float              # kg/m^3
+    boundary: np.ndarray         # (N,) uint8: velocity prescribed
+    material: IceMaterial
+    material_table: np.ndarray   # packed IceMaterial
+    failed_mode: int             # constitutive.failure code
+    failed_contact: bool
+    gravity: np.ndarray          # (3,) m/s^2
+    water: bool
+    water_density: float
+    column_radius: float
+    base_point: np.ndarray       # (3,) moments about this point
+    contact_stiffness: float     # N/m
+    contact_damping: float       # fraction of critical
+    contact_distance: float      # m
+    friction: float
+    viscosity_alpha: float
+    viscosity_beta: float
+    artificial_stress: float
+    artificial_stress_exponent: float
+    w_spacing: float             # W(spacing) for the artificial stress
+    bounds: np.ndarray           # (2, 3) box outside which a particle has escaped
+
+    @property
+    def num_particles(self) -> int:
+        return self.position0.shape[0]
+
+
+@dataclass
+class Control:
+    """Prescribed at time t: the drift velocity of the boundary band."""
+    drift_velocity: np.ndarray
+
+
+@dataclass
+class State:
+    t: float
+    step: int
+    position: np.ndarray         # (N, 3)
+    velocity: np.ndarray         # (N, 3)
+    density: np.ndarray          # (N,)
+    stress: np.ndarray           # (N, 3, 3) Cauchy, tension positive
+    plastic_strain: np.ndarray   # (N,)
+    failed: np.ndarray           # (N,) uint8
+    correction: np.ndarray       # (N, 3, 3) renormalization C_i
+    corrected_stress: np.ndarray  # (N, 3, 3) sigma_i C_i
+    acceleration: np.ndarray     # (N, 3) internal (SPH) acceleration
+    contact_force: np.ndarray    # (N, 3) N on each particle
+    contact_point: np.ndarray    # (N, 3)
+    stress_work: np.ndarray      # (N,) J, cumulative V sigma:D dt
+    plastic_work: np.ndarray     # (N,) J
+    newly_failed: np.ndarray     # (N,) uint8 scratch
+    visc_power: np.ndarray       # (N,) W
+    art_stress: np.ndarray       # (N, 3, 3) Gray artificial stress R_i (zeros if off)
+    energy: dict = field(default_factory=dict)
+
+    @classmethod
+    def initial(cls, model: Model, velocity: np.ndarray) -> "State":
+        n = model.num_particles
+        eye = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        return cls(t=0.0, step=0,
+                   position=model.position0.copy(),
+                   velocity=np.ascontiguousarray(np.broadcast_to(velocity, (n, 3)).copy()),
+                   density=np.full(n, model.density0),
+                   stress=np.zeros((n, 3, 3)),
+                   plastic_strain=np.zeros(n),
+                   failed=np.zeros(n, dtype=np.uint8),
+                   correction=eye,
+                   corrected_stress=np.zeros((n, 3, 3)),
+                   acceleration=np.zeros((n, 3)),
+                   contact_force=np.zeros((n, 3)),
+                   contact_point=np.zeros((n, 3)),
+                   stress_work=np.zeros(n),
+                   plastic_work=np.zeros(n),
+                   newly_failed=np.zeros(n, dtype=np.uint8),
+                   visc_power=np.zeros(n),
+                   art_stress=np.zeros((n, 3, 3)))

@@ -1,0 +1,138 @@
+"""Verlet neighbor list with a skin, in CSR form (offsets, indices), shared by every pass.
+
+``allocate(x)`` builds the list with radius = support + skin by a two-pass count/fill over
+the cell list, so its capacity is exact and nothing overflows. ``update(x, nlist)``
+rebuilds only when some particle moved more than skin/2 since the last build (then no pair
+closer than the support can be missing). Pairs exclude i == j.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from .cell_list import build_cell_list
+
+
+@dataclass
+class NeighborList:
+    offsets: np.ndarray            # (N+1,) int64
+    indices: np.ndarray            # (offsets[-1],) int64, sorted by i then by cell
+    reference_position: np.ndarray  # (N, 3) positions at the last build
+    radius: float                  # support + skin (m)
+    skin: float                    # m
+    builds: int = 1
+
+    @property
+    def num_pairs(self) -> int:
+        return int(self.offsets[-1])
+
+    def neighbors_of(self, i: int) -> np.ndarray:
+        return self.indices[self.offsets[i]:self.offsets[i + 1]]
+
+
+@njit(cache=True, parallel=True)
+def _count(x, radius, origin, dims, cell_start, cell_particles, counts):
+    r2 = radius * radius
+    n = x.shape[0]
+    for i in prange(n):
+        cx = min(int((x[i, 0] - origin[0]) / radius), dims[0] - 1)
+        cy = min(int((x[i, 1] - origin[1]) / radius), dims[1] - 1)
+        cz = min(int((x[i, 2] - origin[2]) / radius), dims[2] - 1)
+        k = 0
+        for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
+            for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
+                for ix in range(max(cx - 1, 0), min(cx + 2, dims[0])):
+                    c = (iz * dims[1] + iy) * dims[0] + ix
+                    for p in range(cell_start[c], cell_start[c + 1]):
+                        j = cell_particles[p]
+                        if j == i:
+                            continue
+                        d0 = x[j, 0] - x[i, 0]
+                        d1 = x[j, 1] - x[i, 1]
+                        d2 = x[j, 2] - x[i, 2]
+                        if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                            k += 1
+        counts[i] = k
+
+
+@njit(cache=True, parallel=True)
+def _fill(x, radius, origin, dims, cell_start, cell_particles, offsets, indices):
+    r2 = radius * radius
+    n = x.shape[0]
+    for i in prange(n):
+        cx = min(int((x[i, 0] - origin[0]) / radius), dims[0] - 1)
+        cy = min(int((x[i, 1] - origin[1]) / radius), dims[1] - 1)
+        cz = min(int((x[i, 2] - origin[2]) / radius), dims[2] - 1)
+        k = offsets[i]
+        for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
+            for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
+                for ix in range(max(cx - 1, 0), min(cx + 2, dims[0])):
+                    c = (iz * dims[1] + iy) * dims[0] + ix
+                    for p in range(cell_start[c], cell_start[c + 1]):
+                        j = cell_particles[p]
+                        if j == i:
+                            continue
+                        d0 = x[j, 0] - x[i, 0]
+                        d1 = x[j, 1] - x[i, 1]
+                        d2 = x[j, 2] - x[i, 2]
+                        if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                            indices[k] = j
+                            k += 1
+
+
+@njit(cache=True, parallel=True)
+def max_displacement(x, x_ref):
+    n = x.shape[0]
+    d2 = np.zeros(n)
+    for i in prange(n):
+        a = x[i, 0] - x_ref[i, 0]
+        b = x[i, 1] - x_ref[i, 1]
+        c = x[i, 2] - x_ref[i, 2]
+        d2[i] = a * a + b * b + c * c
+    return np.sqrt(d2.max()) if n else 0.0
+
+
+def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """All pairs (i, j != i) with |x_i - x_j| < radius, as CSR (offsets, indices)."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    n = x.shape[0]
+    origin, dims, cell_start, cell_particles = build_cell_list(x, radius)
+    counts = np.zeros(n, dtype=np.int64)
+    _count(x, radius, origin, dims, cell_start, cell_particles, counts)
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    indices = np.empty(offsets[-1], dtype=np.int64)
+    _fill(x, radius, origin, dims, cell_start, cell_particles, offsets, indices)
+    return offsets, indices
+
+
+class VerletSearch:
+    """Neighbor search with radius ``support`` + ``skin``."""
+
+    def __init__(self, support: float, skin: float):
+        if support <= 0 or skin < 0:
+            raise ValueError("support must be > 0 and skin >= 0")
+        self.support = float(support)
+        self.skin = float(skin)
+
+    @property
+    def radius(self) -> float:
+        return self.support + self.skin
+
+    def allocate(self, x: np.ndarray) -> NeighborList:
+        offsets, indices = build_csr(x, self.radius)
+        return NeighborList(offsets, indices, np.array(x, dtype=np.float64, copy=True),
+                            self.radius, self.skin)
+
+    def needs_rebuild(self, x: np.ndarray, nlist: NeighborList) -> bool:
+        return max_displacement(x, nlist.reference_position) > 0.5 * self.skin
+
+    def update(self, x: np.ndarray, nlist: NeighborList) -> NeighborList:
+        """Rebuild in place if needed; returns the (possibly rebuilt) list."""
+        if self.needs_rebuild(x, nlist):
+            nlist.offsets, nlist.indices = build_csr(x, self.radius)
+            nlist.reference_position[:] = x
+            nlist.builds += 1
+        return nlist

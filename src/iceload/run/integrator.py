@@ -1,0 +1,82 @@
+"""Leapfrog (kick-drift-kick) loop drivers and the external/contact power they account.
+
+Total acceleration of a free particle: a = a_int + f_contact/m + g + buoyancy.
+Buoyancy (environment.water): rho_w |g| V_sub / m upward, V_sub the part of the particle's
+cell below z = 0. Boundary-band particles keep the prescribed drift velocity; the force that
+holds them does the work -(f_int + f_contact) . v, counted as external work.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+
+@njit(cache=True, inline="always")
+def _submerged_fraction(z, dx):
+    f = (0.0 - (z - 0.5 * dx)) / dx
+    return min(1.0, max(0.0, f))
+
+
+@njit(cache=True, parallel=True)
+def kick(v, x, acc_int, f_contact, mass, boundary, drift, gravity, water, water_density,
+         cell_volume, dx, half_dt, power_after, p_ext, p_contact):
+    """v += half_dt * a; per-particle external and contact power with the half-step velocity
+    (after the kick when ``power_after``, before it otherwise)."""
+    n = v.shape[0]
+    for i in prange(n):
+        m = mass[i]
+        b = 0.0
+        if water:
+            b = water_density * (-gravity[2]) * cell_volume * _submerged_fraction(x[i, 2], dx) / m
+        if boundary[i]:
+            v[i, 0] = drift[0]
+            v[i, 1] = drift[1]
+            v[i, 2] = drift[2]
+            pe = 0.0
+            pc = 0.0
+            for a in range(3):
+                pe -= (m * acc_int[i, a] + f_contact[i, a]) * v[i, a]
+                pc += f_contact[i, a] * v[i, a]
+            p_ext[i] = pe
+            p_contact[i] = pc
+            continue
+        pe = 0.0
+        pc = 0.0
+        for a in range(3):
+            ga = gravity[a] + (b if a == 2 else 0.0)
+            acc = acc_int[i, a] + f_contact[i, a] / m + ga
+            if not power_after:
+                pe += m * ga * v[i, a]
+                pc += f_contact[i, a] * v[i, a]
+            v[i, a] += half_dt * acc
+            if power_after:
+                pe += m * ga * v[i, a]
+                pc += f_contact[i, a] * v[i, a]
+        p_ext[i] = pe
+        p_contact[i] = pc
+
+
+@njit(cache=True, parallel=True)
+def drift(x, v, dt):
+    for i in prange(x.shape[0]):
+        x[i, 0] += dt * v[i, 0]
+        x[i, 1] += dt * v[i, 1]
+        x[i, 2] += dt * v[i, 2]
+
+
+@njit(cache=True)
+def kinetic_energy(v, mass):
+    e = 0.0
+    for i in range(v.shape[0]):
+        e += 0.5 * mass[i] * (v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2)
+    return e
+
+
+@njit(cache=True)
+def max_speed(v):
+    m = 0.0
+    for i in range(v.shape[0]):
+        s = v[i, 0] ** 2 + v[i, 1] ** 2 + v[i, 2] ** 2
+        if s > m:
+            m = s
+    return np.sqrt(m)

@@ -1,0 +1,214 @@
+"""Runner: the time loop, the output schedule, writers, blow-up checks and the summary.
+
+No numerics here: it calls the solver's step and reads the state.
+"""
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .._version import __version__
+from ..config.loader import case_to_toml
+from ..config.schema import CaseConfig
+from ..contact.loops import support_reaction
+from ..errors import SimulationBlowup
+from ..io.base import Frame
+from ..io.csv import EnergyWriter, LoadsWriter, read_csv
+from ..io.plots import plot_displacement, plot_loads
+from ..io.vtk import VTKWriter, cylinder_surface
+from ..model.builder import build
+from ..references import iso19906_range
+from ..sph.formulations import make_formulation
+from ..sph.solver import SPHSolver
+from .integrator import kinetic_energy, max_speed
+from .monitor import check_state
+
+
+@dataclass
+class RunResult:
+    out_dir: Path
+    summary: dict
+    loads: dict = field(default_factory=dict)
+    energy: dict = field(default_factory=dict)
+
+
+class EnergyAccount:
+    """Energy balance: KE + internal - KE0 = external work + contact work (J)."""
+
+    def __init__(self, model, state, solver):
+        self.model = model
+        self.solver = solver
+        self.kinetic0 = kinetic_energy(state.velocity, model.mass)
+
+    def __call__(self, state) -> dict:
+        ke = kinetic_energy(state.velocity, self.model.mass)
+        internal = float(state.stress_work.sum()) + self.solver.viscous_dissipation
+        wext = self.solver.work_external
+        wc = self.solver.work_contact
+        scale = max(self.kinetic0, ke, abs(internal), abs(wext), abs(wc), 1e-30)
+        return {"kinetic": ke, "internal": internal,
+                "plastic_work": float(state.plastic_work.sum()), "contact_work": wc,
+                "external_work": wext, "kinetic0": self.kinetic0,
+                "balance_error": (ke + internal - self.kinetic0 - wext - wc) / scale}
+
+
+def _set_threads(threads):
+    if threads:
+        import numba
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+
+
+def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) -> RunResult:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "case.toml").write_text(case_to_toml(case))
+    _set_threads(threads)
+    wall0 = time.perf_counter()
+
+    model, state, control = build(case)
+    formulation = make_formulation(case.method.name, model)
+    solver = SPHSolver(model, formulation, case.method.neighbor_skin)
+    cfl = case.time.cfl
+    dt_stable = formulation.stable_dt(state, cfl, max_speed(state.velocity))
+    solver.initialize(state, control, dt_stable)
+    account = EnergyAccount(model, state, solver)
+
+    width = case.structure.diameter
+    references = iso19906_range(width, case.ice.thickness) if model.dim == 3 else {}
+    structure = (cylinder_surface(model.column_radius, case.structure.base_z,
+                                  case.structure.top_z) if model.dim == 3 else None)
+    loads_w, energy_w = LoadsWriter(out), EnergyWriter(out)
+    vtk_w = VTKWriter(out, structure) if case.time.snapshot_interval > 0 else None
+    writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
+    for w in writers:
+        w.open()
+
+    t_end = case.time.end
+    out_dt = case.time.output_interval
+    snap_dt = case.time.snapshot_interval
+    next_out = out_dt
+    next_snap = snap_dt
+    interval_sum = np.zeros(6)
+    interval_time = 0.0
+    peak_step = 0.0
+    status, message = "completed", ""
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=t_end, unit="s", unit_scale=False, dynamic_ncols=True,
+                   bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]{postfix}")
+
+    def frame(reaction):
+        return Frame(state.t, state.step, model, state, reaction, account(state))
+
+    f0 = frame(np.zeros(6))
+    loads_w.write(f0)
+    energy_w.write(f0)
+    if vtk_w:
+        vtk_w.write(f0)
+    shown_at = 0
+    last_row = np.zeros(6)
+    try:
+        while state.t < t_end * (1.0 - 1e-12):
+            if case.time.max_steps and state.step >= case.time.max_steps:
+                break
+            dt_stable = formulation.stable_dt(state, cfl, max_speed(state.velocity))
+            dt = dt_stable
+            if t_end - state.t < dt:
+                dt = max(t_end - state.t, 1e-3 * dt_stable)
+            solver.step(state, control, dt)
+            reaction = support_reaction(state.contact_force, state.contact_point,
+                                        model.base_point)
+            interval_sum += reaction * dt
+            interval_time += dt
+            peak_step = max(peak_step, math.hypot(reaction[0], reaction[1]))
+            if state.t >= next_out - 1e-9 * out_dt or state.t >= t_end * (1 - 1e-12):
+                fr = frame(interval_sum / interval_time)
+                check_state(model, state, fr.energy)
+                loads_w.write(fr)
+                energy_w.write(fr)
+                last_row = fr.reaction
+                interval_sum[:] = 0.0
+                interval_time = 0.0
+                while next_out <= state.t + 1e-9 * out_dt:
+                    next_out += out_dt
+                if vtk_w and state.t >= next_snap - 1e-9 * out_dt:
+                    vtk_w.write(fr)
+                    while next_snap <= state.t + 1e-9 * out_dt:
+                        next_snap += snap_dt
+            if bar is not None and state.step - shown_at >= 50:
+                shown_at = state.step
+                bar.n = min(state.t, t_end)
+                bar.set_postfix_str(f"step {state.step} dt {dt:.2e} s "
+                                    f"F_h {math.hypot(last_row[0], last_row[1]) / 1e6:.3f} MN",
+                                    refresh=False)
+                bar.refresh()
+        if vtk_w and vtk_w.entries and vtk_w.entries[-1][0] < state.t:
+            vtk_w.write(frame(last_row))
+    except SimulationBlowup as exc:
+        status, message = "blown_up", str(exc)
+    except KeyboardInterrupt:
+        status, message = "interrupted", f"interrupted by the user at t = {state.t:.6g} s"
+    finally:
+        if bar is not None:
+            bar.n = min(state.t, t_end)
+            bar.close()
+        for w in writers:
+            w.close()
+
+    wall = time.perf_counter() - wall0
+    loads = read_csv(out / "loads.csv")
+    energy = read_csv(out / "energy.csv")
+    summary = _summary(case, model, state, solver, loads, energy, wall, dt_stable, peak_step,
+                       references, status, message)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    title = f"{case.case.name} - {case.method.name.value}, spacing {case.ice.spacing:g} m"
+    plot_loads(loads, out / "loads.png", title, references)
+    plot_displacement(model, state, out / "displacement.png",
+                      f"{title}: displacement at t = {state.t:.3f} s")
+    if status == "blown_up":
+        raise SimulationBlowup(f"{message}; results up to then are in {out}")
+    return RunResult(out, summary, loads, energy)
+
+
+def _summary(case, model, state, solver, loads, energy, wall, dt, peak_step, references,
+             status, message) -> dict:
+    t = loads["time"]
+    fh = np.hypot(loads["Fx"], loads["Fy"])
+    k = int(np.argmax(fh)) if fh.size else 0
+    loaded = fh > 0.0
+    mean_fh = float(fh[np.argmax(loaded):].mean()) if loaded.any() else 0.0
+    n = model.num_particles
+    return {
+        "case": case.case.name,
+        "method": case.method.name.value,
+        "status": status,
+        "message": message,
+        "dimension": model.dim,
+        "particles": n,
+        "spacing": model.spacing,
+        "smoothing_length": model.h,
+        "steps": state.step,
+        "dt": dt,
+        "end_time": state.t,
+        "wall_time_s": wall,
+        "particle_steps_per_s": n * state.step / wall if wall > 0 else 0.0,
+        "neighbors_per_particle": solver.nlist.num_pairs / max(n, 1),
+        "neighbor_builds": solver.nlist.builds,
+        "peak_Fx": float(loads["Fx"].max()) if fh.size else 0.0,
+        "peak_horizontal_force": float(fh[k]) if fh.size else 0.0,
+        "time_of_peak": float(t[k]) if fh.size else 0.0,
+        "peak_horizontal_force_unfiltered": peak_step,
+        "load_filter": f"mean over each output interval of {case.time.output_interval:g} s",
+        "mean_horizontal_force": mean_fh,
+        "failed_fraction": float(state.failed.mean()),
+        "energy_balance_error": float(np.abs(energy["balance_error"]).max())
+        if energy["balance_error"].size else 0.0,
+        "iso19906_crushing": references,
+        "version": __version__,
+    }

@@ -1,0 +1,55 @@
+"""SPHSolver.step(state, control, dt): one leapfrog step, read as a recipe."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..contact.loops import contact_pass
+from ..neighbors.verlet import VerletSearch
+from ..run.integrator import drift, kick
+
+
+class SPHSolver:
+    def __init__(self, model, formulation, skin_fraction: float):
+        self.model = model
+        self.formulation = formulation
+        self.search = VerletSearch(model.support, skin_fraction * model.h)
+        self.nlist = None
+        n = model.num_particles
+        self.p_ext = np.zeros(n)
+        self.p_contact = np.zeros(n)
+        self._never = np.zeros(n, dtype=np.uint8)
+        self.work_external = 0.0
+        self.work_contact = 0.0
+        self.viscous_dissipation = 0.0
+
+    def initialize(self, state, control, dt):
+        """Neighbors, stresses and forces at t = 0 (so the first kick has a^0)."""
+        self.nlist = self.search.allocate(state.position)
+        self.formulation.internal_acceleration(state, self.nlist, 0.0)
+        self._contact(state, dt)
+
+    def _contact(self, state, dt):
+        m = self.model
+        ignore = self._never if m.failed_contact else state.failed
+        contact_pass(state.position, state.velocity, m.mass, ignore, m.column_radius, m.dim,
+                     m.contact_stiffness, m.contact_damping, m.friction, m.contact_distance, dt,
+                     state.contact_force, state.contact_point)
+
+    def _kick(self, state, control, half_dt, after):
+        m = self.model
+        kick(state.velocity, state.position, state.acceleration, state.contact_force, m.mass,
+             m.boundary, control.drift_velocity, m.gravity, m.water, m.water_density,
+             m.spacing ** m.dim, m.spacing, half_dt, after, self.p_ext, self.p_contact)
+        self.work_external += half_dt * self.p_ext.sum()
+        self.work_contact += half_dt * self.p_contact.sum()
+
+    def step(self, state, control, dt):
+        self._kick(state, control, 0.5 * dt, True)
+        drift(state.position, state.velocity, dt)
+        self.nlist = self.search.update(state.position, self.nlist)
+        self.formulation.internal_acceleration(state, self.nlist, dt)
+        self.viscous_dissipation += dt * state.visc_power.sum()
+        self._contact(state, dt)
+        self._kick(state, control, 0.5 * dt, False)
+        state.t += dt
+        state.step += 1
