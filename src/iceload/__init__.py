@@ -15,7 +15,7 @@ version = __version__
 
 def run(case, out_dir="results/run", progress=False, threads=None):
     """Run a case (CaseConfig, built-in name or path) and return a RunResult."""
-    from .run.runner import run_case
+    from .simulation.runner import run_case
     if not isinstance(case, CaseConfig):
         case = load_case(case)
     return run_case(case, out_dir, progress=progress, threads=threads)

@@ -36,7 +36,7 @@ def _load(args):
 
 
 def _cmd_run(args) -> int:
-    from .run.runner import run_case
+    from .simulation.runner import run_case
     case = _load(args)
     out = args.out or f"results/{case.case.name}"
     if args.threads is not None and args.threads < 1:

@@ -5,7 +5,7 @@ import numpy as np
 
 from ..contact.loops import contact_pass
 from ..neighbors.verlet import VerletSearch
-from ..run.integrator import drift, kick
+from ..simulation.integrator import drift, kick
 
 
 class SPHSolver:
