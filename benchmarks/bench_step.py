@@ -1,0 +1,129 @@
+"""Throughput of one full symmetric-renormalized SPH step (issue 6 reference lattice).
+
+Lattice NX x NY x NZ at dx = 0.1 m, h = 1.2 dx, cubic kernel, float64; the full step
+(kick, drift, neighbor check, deformation+stress pass, corrected-stress pass, momentum pass,
+contact, kick) with plasticity and failure active, on the threads numba is given.
+Prints particle-steps/s, neighbor pairs/s (pairs within the support, each i-j counted once per
+direction), a per-pass profile and memory per particle.
+
+    python benchmarks/bench_step.py [--threads 2] [--steps 200] [--sizes 30,60,90]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numba
+import numpy as np
+
+import iceload
+from iceload.model.builder import build
+from iceload.sph.formulations import make_formulation
+from iceload.sph.solver import SPHSolver
+
+
+def make(nx, ny, nz, dx=0.1):
+    case = iceload.load_case("demo", {"ice.spacing": dx, "ice.length": nx * dx,
+                                      "ice.width": ny * dx, "ice.thickness": nz * dx,
+                                      "environment.gravity": 9.81})
+    model, state, control = build(case)
+    form = make_formulation("symmetric", model)
+    solver = SPHSolver(model, form, case.method.neighbor_skin)
+    rng = np.random.default_rng(0)
+    state.velocity += rng.normal(0.0, 0.05, state.velocity.shape)   # some deformation
+    dt = form.stable_dt(state, 0.3, 2.0)
+    solver.initialize(state, control, dt)
+    return model, state, control, form, solver, dt
+
+
+def pairs_in_support(model, solver, state):
+    x = state.position
+    off, idx = solver.nlist.offsets, solver.nlist.indices
+    i = np.repeat(np.arange(len(off) - 1), np.diff(off))
+    r = np.linalg.norm(x[i] - x[idx], axis=1)
+    return int((r < model.support).sum())
+
+
+def memory_per_particle(model, state, solver):
+    arrays = [v for v in vars(state).values() if isinstance(v, np.ndarray)]
+    arrays += [v for v in vars(model).values() if isinstance(v, np.ndarray)]
+    arrays += [solver.nlist.offsets, solver.nlist.indices, solver.nlist.reference_position,
+               solver.p_ext, solver.p_contact]
+    return sum(a.nbytes for a in arrays) / model.num_particles
+
+
+def time_steps(solver, state, control, dt, steps):
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        solver.step(state, control, dt)
+    return time.perf_counter() - t0
+
+
+def profile(model, state, control, form, solver, dt, steps):
+    """Seconds per step of each pass, measured by calling the passes one by one."""
+    from iceload.sph import loops
+    skip = form.skip_mask(state)
+    nl = solver.nlist
+    m = model
+    out = {}
+
+    def clock(name, fn):
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            fn()
+        out[name] = (time.perf_counter() - t0) / steps
+
+    clock("deformation+stress", lambda: loops.deformation_stress_pass(
+        state.position, state.velocity, m.mass, state.density, m.h, m.kernel, m.dim,
+        nl.offsets, nl.indices, skip, state.stress, state.plastic_strain, state.failed,
+        m.material_table, m.failed_mode, dt, state.correction, state.stress_work,
+        state.plastic_work, state.newly_failed))
+    clock("corrected stress", lambda: loops.corrected_stress_pass(
+        state.stress, state.correction, state.corrected_stress))
+    clock("momentum", lambda: loops.momentum_pass(
+        state.position, state.velocity, m.mass, state.density, state.corrected_stress, m.h,
+        m.kernel, m.dim, nl.offsets, nl.indices, skip, m.material_table, m.viscosity_alpha,
+        m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
+        state.art_stress, state.acceleration, state.visc_power))
+    clock("contact", lambda: solver._contact(state, dt))
+    clock("kick x2 + drift", lambda: (solver._kick(state, control, 0.5 * dt, True),
+                                      solver._kick(state, control, 0.5 * dt, False)))
+    clock("neighbor rebuild", lambda: solver.search.allocate(state.position))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--threads", type=int, default=numba.config.NUMBA_NUM_THREADS)
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--sizes", default="30,60,90", help="NX = NY values; NZ = 5")
+    args = ap.parse_args()
+    numba.set_num_threads(args.threads)
+    print(f"iceload {iceload.__version__}, numba {numba.__version__}, threads {args.threads}")
+    print(f"{'lattice':>12} {'N':>7} {'nbrs':>6} {'builds':>6} {'Mpart-step/s':>13} "
+          f"{'Mpairs/s':>9} {'B/particle':>10}")
+    ref = None
+    for n in (int(s) for s in args.sizes.split(",")):
+        model, state, control, form, solver, dt = make(n, n, 5)
+        time_steps(solver, state, control, dt, 5)              # warm-up (compiled already)
+        b0 = solver.nlist.builds
+        wall = time_steps(solver, state, control, dt, args.steps)
+        npart = model.num_particles
+        nbrs = pairs_in_support(model, solver, state) / npart
+        rate = npart * args.steps / wall
+        print(f"{n}x{n}x5".rjust(12), f"{npart:7d} {nbrs:6.1f} {solver.nlist.builds - b0:6d} "
+              f"{rate / 1e6:13.3f} {rate * nbrs / 1e6:9.1f} "
+              f"{memory_per_particle(model, state, solver):10.0f}")
+        if n == 60:
+            ref = (model, state, control, form, solver, dt)
+    if ref is not None:
+        prof = profile(*ref, steps=max(20, args.steps // 4))
+        total = sum(v for k, v in prof.items() if k != "neighbor rebuild")
+        print("\nprofile of one step, 60x60x5 lattice (neighbor rebuild shown per build):")
+        for k, v in prof.items():
+            share = f"{100 * v / total:5.1f} %" if k != "neighbor rebuild" else "  (per build)"
+            print(f"  {k:20s} {v * 1e3:8.3f} ms  {share}")
+
+
+if __name__ == "__main__":
+    main()
