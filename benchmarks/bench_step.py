@@ -76,12 +76,14 @@ def profile(model, state, control, form, solver, dt, steps):
     clock("deformation+stress", lambda: loops.deformation_stress_pass(
         state.position, state.velocity, m.mass, state.density, m.h, m.kernel, m.dim,
         nl.offsets, nl.indices, skip, state.stress, state.plastic_strain, state.failed,
-        m.material_table, m.failed_mode, dt, state.correction, state.stress_work,
-        state.plastic_work, state.newly_failed))
+        m.material_table, m.failed_mode, dt, state.correction, state.velocity_gradient,
+        state.stress_work, state.plastic_work, state.newly_failed))
     clock("corrected stress", lambda: loops.corrected_stress_pass(
-        state.stress, state.correction, state.corrected_stress))
+        state.stress, state.correction, state.velocity_gradient, m.mass, state.density, 0.0,
+        state.corrected_stress, state.volume))
     clock("momentum", lambda: loops.momentum_pass(
-        state.position, state.velocity, m.mass, state.density, state.corrected_stress, m.h,
+        state.position, state.velocity, m.mass, state.density, state.volume,
+        state.corrected_stress, m.h,
         m.kernel, m.dim, nl.offsets, nl.indices, skip, m.material_table, m.viscosity_alpha,
         m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
         state.art_stress, state.acceleration, state.visc_power))

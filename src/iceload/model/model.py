@@ -63,6 +63,8 @@ class State:
     failed: np.ndarray           # (N,) uint8
     correction: np.ndarray       # (N, 3, 3) renormalization C_i
     corrected_stress: np.ndarray  # (N, 3, 3) sigma_i C_i
+    velocity_gradient: np.ndarray  # (N, 3, 3) L_i (1/s)
+    volume: np.ndarray           # (N,) m_i / rho_i (m^3)
     acceleration: np.ndarray     # (N, 3) internal (SPH) acceleration
     contact_force: np.ndarray    # (N, 3) N on each particle
     contact_point: np.ndarray    # (N, 3)
@@ -86,6 +88,8 @@ class State:
                    failed=np.zeros(n, dtype=np.uint8),
                    correction=eye,
                    corrected_stress=np.zeros((n, 3, 3)),
+                   velocity_gradient=np.zeros((n, 3, 3)),
+                   volume=model.mass / model.density0,
                    acceleration=np.zeros((n, 3)),
                    contact_force=np.zeros((n, 3)),
                    contact_point=np.zeros((n, 3)),

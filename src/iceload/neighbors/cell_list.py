@@ -11,9 +11,16 @@ import numpy as np
 from numba import njit
 
 
+MAX_CELLS_PER_PARTICLE = 8
+
+
 @njit(cache=True)
-def build_cell_list(x, cell_size):
-    """Return (origin(3), dims(3), cell_start(ncell+1), cell_particles(N)).
+def build_cell_list(x, min_cell_size):
+    """Return (origin(3), dims(3), cell_size, cell_start(ncell+1), cell_particles(N)).
+
+    Cells are at least ``min_cell_size`` (the search radius) wide; if that would give more
+    than 8 cells per particle (a far-flung particle stretching the box) they are enlarged,
+    which keeps memory O(N) and the 27-cell search correct.
 
     ``cell_particles[cell_start[c]:cell_start[c+1]]`` are the particles in cell c, where
     c = (iz * dims[1] + iy) * dims[0] + ix.
@@ -21,6 +28,8 @@ def build_cell_list(x, cell_size):
     n = x.shape[0]
     origin = np.empty(3)
     dims = np.empty(3, dtype=np.int64)
+    lo3 = np.empty(3)
+    hi3 = np.empty(3)
     for a in range(3):
         lo = np.inf
         hi = -np.inf
@@ -31,7 +40,19 @@ def build_cell_list(x, cell_size):
             lo = 0.0
             hi = 0.0
         origin[a] = lo
-        dims[a] = max(1, int(math.floor((hi - lo) / cell_size)) + 1)
+        lo3[a] = lo
+        hi3[a] = hi
+    cell_size = min_cell_size
+    limit = MAX_CELLS_PER_PARTICLE * n + 64
+    while True:
+        total = 1.0
+        for a in range(3):
+            total *= math.floor((hi3[a] - lo3[a]) / cell_size) + 1.0
+        if total <= limit:
+            break
+        cell_size *= 1.5
+    for a in range(3):
+        dims[a] = max(1, int(math.floor((hi3[a] - lo3[a]) / cell_size)) + 1)
     ncell = dims[0] * dims[1] * dims[2]
     cell_of = np.empty(n, dtype=np.int64)
     counts = np.zeros(ncell + 1, dtype=np.int64)
@@ -51,4 +72,4 @@ def build_cell_list(x, cell_size):
         c = cell_of[i]
         cell_particles[fill[c]] = i
         fill[c] += 1
-    return origin, dims, cell_start, cell_particles
+    return origin, dims, cell_size, cell_start, cell_particles

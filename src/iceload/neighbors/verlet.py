@@ -33,13 +33,13 @@ class NeighborList:
 
 
 @njit(cache=True, parallel=True)
-def _count(x, radius, origin, dims, cell_start, cell_particles, counts):
+def _count(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts):
     r2 = radius * radius
     n = x.shape[0]
     for i in prange(n):
-        cx = min(int((x[i, 0] - origin[0]) / radius), dims[0] - 1)
-        cy = min(int((x[i, 1] - origin[1]) / radius), dims[1] - 1)
-        cz = min(int((x[i, 2] - origin[2]) / radius), dims[2] - 1)
+        cx = min(int((x[i, 0] - origin[0]) / cell_size), dims[0] - 1)
+        cy = min(int((x[i, 1] - origin[1]) / cell_size), dims[1] - 1)
+        cz = min(int((x[i, 2] - origin[2]) / cell_size), dims[2] - 1)
         k = 0
         for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
             for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
@@ -58,13 +58,13 @@ def _count(x, radius, origin, dims, cell_start, cell_particles, counts):
 
 
 @njit(cache=True, parallel=True)
-def _fill(x, radius, origin, dims, cell_start, cell_particles, offsets, indices):
+def _fill(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices):
     r2 = radius * radius
     n = x.shape[0]
     for i in prange(n):
-        cx = min(int((x[i, 0] - origin[0]) / radius), dims[0] - 1)
-        cy = min(int((x[i, 1] - origin[1]) / radius), dims[1] - 1)
-        cz = min(int((x[i, 2] - origin[2]) / radius), dims[2] - 1)
+        cx = min(int((x[i, 0] - origin[0]) / cell_size), dims[0] - 1)
+        cy = min(int((x[i, 1] - origin[1]) / cell_size), dims[1] - 1)
+        cz = min(int((x[i, 2] - origin[2]) / cell_size), dims[2] - 1)
         k = offsets[i]
         for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
             for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
@@ -98,13 +98,13 @@ def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
     """All pairs (i, j != i) with |x_i - x_j| < radius, as CSR (offsets, indices)."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     n = x.shape[0]
-    origin, dims, cell_start, cell_particles = build_cell_list(x, radius)
+    origin, dims, cell_size, cell_start, cell_particles = build_cell_list(x, radius)
     counts = np.zeros(n, dtype=np.int64)
-    _count(x, radius, origin, dims, cell_start, cell_particles, counts)
+    _count(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts)
     offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     indices = np.empty(offsets[-1], dtype=np.int64)
-    _fill(x, radius, origin, dims, cell_start, cell_particles, offsets, indices)
+    _fill(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices)
     return offsets, indices
 
 

@@ -51,39 +51,59 @@ def norm_constant(kind: int, dim: int) -> float:
 
 
 @njit(cache=True, inline="always")
-def kernel_w(r: float, h: float, kind: int, dim: int) -> float:
-    """W(r, h) in 1/m^dim."""
-    q = r / h
-    c = norm_constant(kind, dim) / h ** dim
+def shape_w(q: float, kind: int) -> float:
+    """Dimensionless kernel shape: W = C/h^d * shape_w(r/h)."""
     if kind == CUBIC:
         if q < 1.0:
-            return c * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+            return 1.0 - 1.5 * q * q + 0.75 * q * q * q
         if q < 2.0:
             t = 2.0 - q
-            return c * 0.25 * t * t * t
+            return 0.25 * t * t * t
         return 0.0
     if q < 1.0:
         t = 1.0 - q
-        return c * (1.0 + 3.0 * q) * t * t * t
+        return (1.0 + 3.0 * q) * t * t * t
     return 0.0
+
+
+@njit(cache=True, inline="always")
+def shape_dw(q: float, kind: int) -> float:
+    """d shape_w / dq: dW/dr = C/h^(d+1) * shape_dw(r/h)."""
+    if kind == CUBIC:
+        if q < 1.0:
+            return -3.0 * q + 2.25 * q * q
+        if q < 2.0:
+            t = 2.0 - q
+            return -0.75 * t * t
+        return 0.0
+    if q < 1.0:
+        t = 1.0 - q
+        return -12.0 * q * t * t
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def value_factor(h: float, kind: int, dim: int) -> float:
+    """C/h^d (loop drivers hoist it out of the pair loop)."""
+    return norm_constant(kind, dim) / h ** dim
+
+
+@njit(cache=True, inline="always")
+def gradient_factor(h: float, kind: int, dim: int) -> float:
+    """C/h^(d+1)."""
+    return norm_constant(kind, dim) / h ** (dim + 1)
+
+
+@njit(cache=True, inline="always")
+def kernel_w(r: float, h: float, kind: int, dim: int) -> float:
+    """W(r, h) in 1/m^dim."""
+    return value_factor(h, kind, dim) * shape_w(r / h, kind)
 
 
 @njit(cache=True, inline="always")
 def kernel_dwdr(r: float, h: float, kind: int, dim: int) -> float:
     """dW/dr in 1/m^(dim+1) (non-positive)."""
-    q = r / h
-    c = norm_constant(kind, dim) / h ** (dim + 1)
-    if kind == CUBIC:
-        if q < 1.0:
-            return c * (-3.0 * q + 2.25 * q * q)
-        if q < 2.0:
-            t = 2.0 - q
-            return -c * 0.75 * t * t
-        return 0.0
-    if q < 1.0:
-        t = 1.0 - q
-        return c * (-12.0 * q * t * t)
-    return 0.0
+    return gradient_factor(h, kind, dim) * shape_dw(r / h, kind)
 
 
 @njit(cache=True)

@@ -45,9 +45,10 @@ class SymmetricRenormalized:
                                 m.kernel, m.dim, nlist.offsets, nlist.indices, skip,
                                 state.stress, state.plastic_strain, state.failed,
                                 m.material_table, m.failed_mode, dt, state.correction,
-                                state.stress_work, state.plastic_work, state.newly_failed)
-        corrected_stress_pass(state.stress, state.correction, state.corrected_stress)
-        momentum_pass(state.position, state.velocity, m.mass, state.density,
+                                state.velocity_gradient, state.stress_work, state.plastic_work, state.newly_failed)
+        corrected_stress_pass(state.stress, state.correction, state.velocity_gradient, m.mass,
+                              state.density, dt, state.corrected_stress, state.volume)
+        momentum_pass(state.position, state.velocity, m.mass, state.density, state.volume,
                       state.corrected_stress, m.h, m.kernel, m.dim, nlist.offsets, nlist.indices,
                       skip, m.material_table, m.viscosity_alpha, m.viscosity_beta,
                       m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,

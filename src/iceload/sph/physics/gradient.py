@@ -14,26 +14,26 @@ DET_MIN = 1.0e-3
 
 
 @njit(cache=True, inline="always")
-def invert_correction(M, dim, C):
-    """C <- M^{-T}; returns False (and C = I) if M is degenerate."""
+def invert_correction(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim, C):
+    """C <- M^{-T} for M given by its entries; returns False (and C = I) if M is degenerate."""
     for a in range(3):
         for b in range(3):
             C[a, b] = 1.0 if a == b else 0.0
     if dim == 2:
-        det = M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]
+        det = m00 * m11 - m01 * m10
         if abs(det) < DET_MIN:
             return False
         inv = 1.0 / det
         # inverse [[m11, -m01], [-m10, m00]] / det, then transpose
-        C[0, 0] = M[1, 1] * inv
-        C[1, 1] = M[0, 0] * inv
-        C[0, 1] = -M[1, 0] * inv
-        C[1, 0] = -M[0, 1] * inv
+        C[0, 0] = m11 * inv
+        C[1, 1] = m00 * inv
+        C[0, 1] = -m10 * inv
+        C[1, 0] = -m01 * inv
         return True
-    c00 = M[1, 1] * M[2, 2] - M[1, 2] * M[2, 1]
-    c01 = M[1, 2] * M[2, 0] - M[1, 0] * M[2, 2]
-    c02 = M[1, 0] * M[2, 1] - M[1, 1] * M[2, 0]
-    det = M[0, 0] * c00 + M[0, 1] * c01 + M[0, 2] * c02
+    c00 = m11 * m22 - m12 * m21
+    c01 = m12 * m20 - m10 * m22
+    c02 = m10 * m21 - m11 * m20
+    det = m00 * c00 + m01 * c01 + m02 * c02
     if abs(det) < DET_MIN:
         return False
     inv = 1.0 / det
@@ -41,10 +41,10 @@ def invert_correction(M, dim, C):
     C[0, 0] = c00 * inv
     C[0, 1] = c01 * inv
     C[0, 2] = c02 * inv
-    C[1, 0] = (M[0, 2] * M[2, 1] - M[0, 1] * M[2, 2]) * inv
-    C[1, 1] = (M[0, 0] * M[2, 2] - M[0, 2] * M[2, 0]) * inv
-    C[1, 2] = (M[0, 1] * M[2, 0] - M[0, 0] * M[2, 1]) * inv
-    C[2, 0] = (M[0, 1] * M[1, 2] - M[0, 2] * M[1, 1]) * inv
-    C[2, 1] = (M[0, 2] * M[1, 0] - M[0, 0] * M[1, 2]) * inv
-    C[2, 2] = (M[0, 0] * M[1, 1] - M[0, 1] * M[1, 0]) * inv
+    C[1, 0] = (m02 * m21 - m01 * m22) * inv
+    C[1, 1] = (m00 * m22 - m02 * m20) * inv
+    C[1, 2] = (m01 * m20 - m00 * m21) * inv
+    C[2, 0] = (m01 * m12 - m02 * m11) * inv
+    C[2, 1] = (m02 * m10 - m00 * m12) * inv
+    C[2, 2] = (m00 * m11 - m01 * m10) * inv
     return True

@@ -1,0 +1,196 @@
+"""Case configuration: validation messages, overrides, TOML round trip, built-in cases."""
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+
+import pytest
+
+import iceload
+from iceload import CaseError
+from iceload.config import (CaseConfig, FailedParticles, KernelName, MethodName, builtin_cases,
+                            case_to_toml, parse_override, validate_case)
+
+
+def error_of(overrides, name="demo") -> str:
+    with pytest.raises(CaseError) as info:
+        iceload.load_case(name, overrides)
+    return str(info.value)
+
+
+def numbers_in(text):
+    return [float(m) for m in re.findall(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", text)]
+
+
+@pytest.mark.parametrize("key", ("ice.foo", "bogus", "ice.material.youngs", "time.endd",
+                                 "method.kernal", "ice.failure.max_shear"))
+def test_unknown_key_is_named(key):
+    msg = error_of({key: 1})
+    assert key in msg
+    assert "unknown key" in msg
+
+
+@pytest.mark.parametrize("key,value", [
+    ("ice.material.poisson_ratio", 0.6),
+    ("ice.material.poisson_ratio", -0.1),
+    ("ice.spacing", -1),
+    ("ice.spacing", 0.0),
+    ("ice.material.youngs_modulus", -5.0e9),
+    ("time.cfl", 1.5),
+    ("case.dimension", 4),
+])
+def test_out_of_range_value_names_key_and_value(key, value):
+    msg = error_of({key: value})
+    assert key in msg
+    assert any(v == pytest.approx(value) for v in numbers_in(msg.split(":")[0]))
+
+
+@pytest.mark.parametrize("tangent", (5.0e9, 6.0e9))
+def test_tangent_modulus_not_below_youngs_modulus(tangent):
+    msg = error_of({"ice.material.tangent_modulus": tangent})
+    assert "ice.material.tangent_modulus" in msg
+    assert any(v == pytest.approx(tangent) for v in numbers_in(msg))
+    assert "youngs_modulus" in msg
+
+
+def test_tangent_modulus_just_below_is_accepted():
+    case = iceload.load_case("demo", {"ice.material.tangent_modulus": 4.99e9})
+    assert case.ice.material.tangent_modulus == 4.99e9
+
+
+@pytest.mark.parametrize("key,value", [("method.kernel", "foo"),
+                                       ("method.failed_particles", "vanish"),
+                                       ("method.name", "magic")])
+def test_bad_choice_names_key_and_value(key, value):
+    msg = error_of({key: value})
+    assert key in msg
+    assert value in msg
+
+
+def test_bad_type_names_key_and_value():
+    msg = error_of({"ice.spacing": "abc"})
+    assert "ice.spacing" in msg and "abc" in msg
+
+
+def test_unknown_case_name():
+    with pytest.raises(CaseError) as info:
+        iceload.load_case("no-such-case")
+    assert "no-such-case" in str(info.value)
+
+
+def test_override_into_a_value_is_rejected():
+    with pytest.raises(CaseError) as info:
+        iceload.load_case("demo", {"ice.spacing.x": 1.0})
+    assert "spacing" in str(info.value)
+
+
+def test_parse_override():
+    assert parse_override("ice.spacing=0.25") == ("ice.spacing", 0.25)
+    key, value = parse_override("ice.spacing=0.25")
+    assert isinstance(value, float)
+    assert parse_override("method.name=symmetric") == ("method.name", "symmetric")
+    assert isinstance(parse_override("method.name=symmetric")[1], str)
+    assert parse_override(' method.kernel = "quartic" ') == ("method.kernel", "quartic")
+    assert parse_override("case.dimension=2") == ("case.dimension", 2)
+    assert isinstance(parse_override("case.dimension=2")[1], int)
+    assert parse_override("environment.water=true") == ("environment.water", True)
+    assert parse_override("ice.drift_velocity=[1.0, 0, 0]") == ("ice.drift_velocity", [1.0, 0, 0])
+    assert parse_override("ice.material.youngs_modulus=5e9") == ("ice.material.youngs_modulus",
+                                                                  5.0e9)
+    key, value = parse_override("ice.failure.max_principal_stress=inf")
+    assert math.isinf(value)
+    assert parse_override("case.name=a=b") == ("case.name", "a=b")
+    with pytest.raises(CaseError):
+        parse_override("ice.spacing")
+    with pytest.raises(CaseError):
+        parse_override("=0.25")
+
+
+def test_parsed_overrides_apply():
+    ov = dict(parse_override(t) for t in ("ice.spacing=0.25", "method.kernel=quartic",
+                                          "case.dimension=2"))
+    case = iceload.load_case("demo", ov)
+    assert case.ice.spacing == 0.25
+    assert case.method.kernel is KernelName.QUARTIC
+    assert case.case.dimension == 2
+    # quartic h is twice the cubic h (same support 2 * 1.2 * spacing)
+    assert case.smoothing_length == pytest.approx(2.0 * 1.2 * 0.25)
+
+
+def test_with_overrides_returns_new_validated_case():
+    base = iceload.load_case("paper-smooth")
+    other = base.with_overrides({"ice.spacing": 0.25})
+    assert other.ice.spacing == 0.25
+    assert base.ice.spacing == 0.125
+    with pytest.raises(CaseError):
+        base.with_overrides({"ice.spacing": -0.25})
+
+
+@pytest.mark.parametrize("name,overrides", [
+    ("demo", None),
+    ("paper-smooth", None),
+    ("paper-smooth", {"case.dimension": 2, "method.kernel": "quartic",
+                      "method.failed_particles": "pressure_only",
+                      "ice.failure.max_principal_stress": math.inf,
+                      "ice.material.yield_stress": 1.0e30,
+                      "ice.drift_velocity": [0.5, 0.1, -0.2]}),
+])
+def test_case_to_toml_round_trip(name, overrides):
+    case = iceload.load_case(name, overrides)
+    text = case_to_toml(case)
+    back = validate_case(tomllib.loads(text))
+    assert isinstance(back, CaseConfig)
+    assert back == case
+    # and the TOML is complete: every section is written out
+    data = tomllib.loads(text)
+    assert set(data) == {"case", "time", "method", "ice", "environment", "structure", "contact"}
+    assert {"material", "failure"} <= set(data["ice"])
+
+
+def test_builtin_cases_load():
+    names = builtin_cases()
+    assert {"demo", "paper-smooth"} <= set(names)
+    for name in ("demo", "paper-smooth"):
+        case = iceload.load_case(name)
+        assert isinstance(case, CaseConfig)
+        assert case.case.name == name
+        assert names[name]                      # a one-line description
+
+
+def test_demo_case_is_a_valid_3d_symmetric_case():
+    case = iceload.load_case("demo")
+    assert case.case.dimension == 3
+    assert case.method.name is MethodName.SYMMETRIC
+    assert case.ice.length >= case.ice.spacing and case.ice.width >= case.ice.spacing
+
+
+def test_paper_smooth_has_the_study_numbers():
+    case = iceload.load_case("paper-smooth")
+    assert case.case.dimension == 3
+    assert case.method.name is MethodName.SYMMETRIC
+    assert case.method.kernel is KernelName.CUBIC
+    assert case.method.failed_particles is FailedParticles.ZERO_STRESS
+    assert case.ice.spacing == 0.125
+    assert case.ice.thickness == 0.5
+    assert case.ice.length == 13.0
+    assert case.ice.width == 13.0
+    assert tuple(case.ice.drift_velocity) == (1.5, 0.0, 0.0)
+    mat = case.ice.material
+    assert mat.youngs_modulus == 5.0e9
+    assert mat.poisson_ratio == 0.33
+    assert mat.yield_stress == 2.5e6
+    assert mat.tangent_modulus == 5.0e8
+    assert mat.density == 900.0
+    assert case.ice.failure.max_principal_stress == 4.0e6
+    assert math.sqrt(3.0) * case.ice.failure.max_shear_stress == pytest.approx(4.0e6, rel=1e-6)
+    assert case.structure.friction == 0.01
+    assert case.structure.diameter == 2.0
+    assert case.time.end == 1.0
+    assert case.smoothing_length == pytest.approx(1.2 * 0.125)
+
+
+def test_case_is_frozen():
+    case = iceload.load_case("demo")
+    with pytest.raises(Exception):
+        case.ice.spacing = 0.5  # type: ignore[misc]
