@@ -33,14 +33,17 @@ class NeighborList:
 
 
 @njit(cache=True, parallel=True)
-def _count(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts):
+def _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices,
+           fill):
+    """Visit the 27 cells around each particle: count its pairs into offsets[i] (fill False)
+    or write them at indices[offsets[i]:] (fill True, offsets being the prefix sums)."""
     r2 = radius * radius
     n = x.shape[0]
     for i in prange(n):
         cx = min(int((x[i, 0] - origin[0]) / cell_size), dims[0] - 1)
         cy = min(int((x[i, 1] - origin[1]) / cell_size), dims[1] - 1)
         cz = min(int((x[i, 2] - origin[2]) / cell_size), dims[2] - 1)
-        k = 0
+        k = offsets[i] if fill else 0
         for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
             for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
                 for ix in range(max(cx - 1, 0), min(cx + 2, dims[0])):
@@ -53,33 +56,11 @@ def _count(x, radius, origin, dims, cell_size, cell_start, cell_particles, count
                         d1 = x[j, 1] - x[i, 1]
                         d2 = x[j, 2] - x[i, 2]
                         if d0 * d0 + d1 * d1 + d2 * d2 < r2:
+                            if fill:
+                                indices[k] = j
                             k += 1
-        counts[i] = k
-
-
-@njit(cache=True, parallel=True)
-def _fill(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices):
-    r2 = radius * radius
-    n = x.shape[0]
-    for i in prange(n):
-        cx = min(int((x[i, 0] - origin[0]) / cell_size), dims[0] - 1)
-        cy = min(int((x[i, 1] - origin[1]) / cell_size), dims[1] - 1)
-        cz = min(int((x[i, 2] - origin[2]) / cell_size), dims[2] - 1)
-        k = offsets[i]
-        for iz in range(max(cz - 1, 0), min(cz + 2, dims[2])):
-            for iy in range(max(cy - 1, 0), min(cy + 2, dims[1])):
-                for ix in range(max(cx - 1, 0), min(cx + 2, dims[0])):
-                    c = (iz * dims[1] + iy) * dims[0] + ix
-                    for p in range(cell_start[c], cell_start[c + 1]):
-                        j = cell_particles[p]
-                        if j == i:
-                            continue
-                        d0 = x[j, 0] - x[i, 0]
-                        d1 = x[j, 1] - x[i, 1]
-                        d2 = x[j, 2] - x[i, 2]
-                        if d0 * d0 + d1 * d1 + d2 * d2 < r2:
-                            indices[k] = j
-                            k += 1
+        if not fill:
+            offsets[i] = k
 
 
 @njit(cache=True, parallel=True)
@@ -100,11 +81,12 @@ def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
     n = x.shape[0]
     origin, dims, cell_size, cell_start, cell_particles = build_cell_list(x, radius)
     counts = np.zeros(n, dtype=np.int64)
-    _count(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts)
+    none = np.empty(0, dtype=np.int64)
+    _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts, none, False)
     offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
     indices = np.empty(offsets[-1], dtype=np.int64)
-    _fill(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices)
+    _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices, True)
     return offsets, indices
 
 
