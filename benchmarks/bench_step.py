@@ -26,9 +26,9 @@ def make(nx, ny, nz, dx=0.1):
     case = iceload.load_case("demo", {"ice.spacing": dx, "ice.length": nx * dx,
                                       "ice.width": ny * dx, "ice.thickness": nz * dx,
                                       "environment.gravity": 9.81})
-    model, state, control = build(case)
+    model, state, control, structure = build(case)
     form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, case.method.neighbor_skin)
+    solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
     rng = np.random.default_rng(0)
     state.velocity += rng.normal(0.0, 0.05, state.velocity.shape)   # some deformation
     dt = form.stable_dt(state, 0.3, 2.0)

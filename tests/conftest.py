@@ -36,9 +36,9 @@ def bar_impact(dim=3, length=1.0, width=0.1, spacing=0.025, v0=1.0, wall_radius=
         pos = np.stack([X.ravel(), Y.ravel(), np.zeros(X.size)], axis=1)
     vel = np.zeros_like(pos)
     vel[:, 0] = v0
-    model, state, control = build(case, pos, None, vel)
+    model, state, control, structure = build(case, pos, None, vel)
     form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, case.method.neighbor_skin)
+    solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
     E, nu, rho = 5.0e9, 0.33, 900.0
     c = np.sqrt(E / rho) if dim == 3 else np.sqrt(E / (rho * (1 - nu ** 2)))
     t_end = t_end or 1.6 * length / c * 2

@@ -15,9 +15,9 @@ def _solver(dim, overrides=None):
     ov = dict(FREE, **{"case.dimension": dim})
     ov.update(overrides or {})
     case = iceload.load_case("demo", ov)
-    model, state, control = build(case)
+    model, state, control, structure = build(case)
     form = make_formulation("symmetric", model)
-    return case, model, state, control, form, SPHSolver(model, form, 0.2)
+    return case, model, state, control, form, SPHSolver(model, form, 0.2, structure)
 
 
 @pytest.mark.parametrize("dim", [2, 3])

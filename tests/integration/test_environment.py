@@ -13,9 +13,9 @@ FREE_SHEET = {"ice.boundary_layers": 0, "ice.length": 1.5, "ice.width": 1.5,
 
 def _run(overrides, steps=400):
     case = iceload.load_case("demo", dict(FREE_SHEET, **overrides))
-    model, state, control = build(case)
+    model, state, control, structure = build(case)
     form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, 0.2)
+    solver = SPHSolver(model, form, 0.2, structure)
     dt = form.stable_dt(state, 0.3, 1.0)
     solver.initialize(state, control, dt)
     for _ in range(steps):

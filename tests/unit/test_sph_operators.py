@@ -29,14 +29,14 @@ def make_block(dim, kernel="cubic", seed=0, extra=None):
     if extra:
         ov.update(extra)
     case = iceload.load_case("demo", ov)
-    model, state, control = build(case)
+    model, state, control, structure = build(case)
     rng = np.random.default_rng(seed)
     pert = rng.uniform(-0.2, 0.2, size=state.position.shape) * model.spacing
     if dim == 2:
         pert[:, 2] = 0.0
     state.position += pert
     form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, 0.2)
+    solver = SPHSolver(model, form, 0.2, structure)
     solver.nlist = solver.search.allocate(state.position)
     return model, state, form, solver, rng
 
@@ -245,9 +245,9 @@ def test_uniform_stress_on_lattice_interior_gives_no_force():
     force; the total force vanishes."""
     ov = {"environment.gravity": 0.0, "ice.length": 2.0, "ice.width": 2.0,
           "ice.thickness": 1.5, "method.viscosity_alpha": 0.0, "method.viscosity_beta": 0.0}
-    model, state, _ = build(iceload.load_case("demo", ov))
+    model, state, _, structure = build(iceload.load_case("demo", ov))
     form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, 0.2)
+    solver = SPHSolver(model, form, 0.2, structure)
     nl = solver.search.allocate(state.position)
     state.velocity[:] = 0.0
     s = np.array([[1.0, 0.3, -0.2], [0.3, -2.0, 0.5], [-0.2, 0.5, 0.7]]) * 1e6

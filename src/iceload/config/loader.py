@@ -28,6 +28,27 @@ def builtin_cases() -> dict[str, str]:
     return out
 
 
+def _resolve_paths(data: dict[str, Any], base: Path | None) -> dict[str, Any]:
+    """Make structure.mesh.file relative to the case file's folder."""
+    mesh = data.get("structure", {}).get("mesh", {})
+    if isinstance(mesh, dict) and isinstance(mesh.get("file"), str) and mesh["file"] and base:
+        p = Path(mesh["file"]).expanduser()
+        if not p.is_absolute():
+            mesh["file"] = str((base / p).resolve())
+    return data
+
+
+def _check_files(case: CaseConfig) -> CaseConfig:
+    if case.structure.shape.value == "mesh":
+        f = case.structure.mesh.file
+        if not Path(f).is_file():
+            raise CaseError(f"structure.mesh.file = {f!r}: no such file")
+        if Path(f).suffix.lower() not in (".stl", ".obj", ".ply", ".off", ".glb", ".gltf"):
+            raise CaseError(f"structure.mesh.file = {f!r}: unsupported format "
+                            "(allowed: .stl, .obj, .ply, .off, .glb, .gltf)")
+    return case
+
+
 def _read_source(name_or_path: str | Path) -> dict[str, Any]:
     path = Path(name_or_path)
     if path.suffix == ".toml" or path.exists():
@@ -43,9 +64,11 @@ def _read_source(name_or_path: str | Path) -> dict[str, Any]:
         text = resources.files(_BUILTIN_PACKAGE).joinpath(f"{name_or_path}.toml").read_text()
         origin = f"built-in case {name_or_path!r}"
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{origin}: not valid TOML ({exc})") from None
+    base = path.parent.resolve() if path.is_file() else None
+    return _resolve_paths(data, base)
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -109,8 +132,8 @@ def load_case(name_or_path: str | Path = "demo",
     """Load a built-in case by name or a TOML file by path, apply overrides, validate."""
     data = _read_source(name_or_path)
     if overrides:
-        data = apply_overrides(data, overrides)
-    return validate_case(data)
+        data = _resolve_paths(apply_overrides(data, overrides), Path.cwd())
+    return _check_files(validate_case(data))
 
 
 def case_to_dict(case: CaseConfig) -> dict[str, Any]:
@@ -131,4 +154,5 @@ def case_to_toml(case: CaseConfig) -> str:
 
 
 def with_overrides(case: CaseConfig, overrides: Mapping[str, Any]) -> CaseConfig:
-    return validate_case(apply_overrides(case_to_dict(case), overrides))
+    data = _resolve_paths(apply_overrides(case_to_dict(case), overrides), Path.cwd())
+    return _check_files(validate_case(data))

@@ -133,6 +133,46 @@ class EnvironmentSection(_Section):
     water_density: float = Field(1025.0, gt=0.0)
 
 
+class BeamSection(_Section):
+    """Elastic steel column (structure.model = "beam"): Timoshenko beam elements, fixed base."""
+    outer_diameter: float = Field(0.0, ge=0.0, description="m; 0 = structure.diameter")
+    wall_thickness: float = Field(0.05, gt=0.0, description="m, tubular section")
+    youngs_modulus: float = Field(2.06e11, gt=0.0)
+    poisson_ratio: float = Field(0.3, gt=0.0, lt=0.5)
+    density: float = Field(7850.0, gt=0.0)
+    elements: int = Field(40, ge=2, le=2000, description="beam elements from base to top")
+    damping_ratio: float = Field(0.0, ge=0.0, lt=1.0,
+                                 description="stiffness-proportional damping at the first mode")
+    added_mass: float = Field(0.0, ge=0.0, description="kg/m of column, e.g. internal water")
+
+
+class PyramidsSection(_Section):
+    """Pyramidal ice-breaking add-ons around the column at the waterline (PHYSICS.md defaults)."""
+    count: int = Field(8, ge=1, le=64)
+    base_height: float = Field(1.5, gt=0.0, description="m, on the column surface")
+    base_width: float = Field(0.75, gt=0.0, description="m, on the column surface")
+    protrusion: float = Field(0.5, gt=0.0, description="m, apex beyond the column surface")
+    apex_z: float = Field(0.0, description="m, height of the apex (waterline = 0)")
+    phase: float = Field(180.0, description="deg, azimuth of the first pyramid from +x; 180 = "
+                                            "facing the drift")
+
+
+class RingSection(_Section):
+    """Ring (knife-edge collar) add-on: two conical faces meeting at the outer edge."""
+    outer_diameter: float = Field(3.0, gt=0.0, description="m, at the knife edge")
+    upper_angle: float = Field(45.0, gt=0.0, lt=90.0, description="deg from horizontal")
+    lower_angle: float = Field(45.0, gt=0.0, lt=90.0, description="deg from horizontal")
+    edge_z: float = Field(0.0, description="m, height of the knife edge")
+
+
+class MeshSection(_Section):
+    """A user structure from a triangle mesh file (STL/OBJ/PLY), watertight, outward normals."""
+    file: str = ""
+    scale: float = Field(1.0, gt=0.0)
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rotation_z: float = Field(0.0, description="deg about the z axis, applied before the offset")
+
+
 class StructureSection(_Section):
     shape: StructureShape = StructureShape.CYLINDER
     diameter: float = Field(2.0, gt=0.0, description="m")
@@ -140,9 +180,24 @@ class StructureSection(_Section):
     top_z: float = Field(10.0, description="m, top of the column")
     model: StructureModel = StructureModel.RIGID
     friction: float = Field(0.01, ge=0.0, description="Coulomb coefficient ice-structure")
+    static_friction: float = Field(-1.0, description="Coulomb static coefficient; < 0 = friction")
+    beam: BeamSection = BeamSection()
+    pyramids: PyramidsSection = PyramidsSection()
+    ring: RingSection = RingSection()
+    mesh: MeshSection = MeshSection()
 
     @model_validator(mode="after")
     def _heights(self) -> "StructureSection":
+        od = self.beam.outer_diameter or self.diameter
+        if self.model is StructureModel.BEAM and not self.beam.wall_thickness < 0.5 * od:
+            raise ValueError(f"structure.beam.wall_thickness = {self.beam.wall_thickness:g}: must "
+                             f"be below half the outer diameter ({0.5 * od:g} m)")
+        if self.shape is StructureShape.RING and not self.ring.outer_diameter > self.diameter:
+            raise ValueError(f"structure.ring.outer_diameter = {self.ring.outer_diameter:g}: must "
+                             f"exceed structure.diameter = {self.diameter:g}")
+        if self.shape is StructureShape.MESH and not self.mesh.file:
+            raise ValueError("structure.mesh.file = '': a mesh file is required with "
+                             "structure.shape = 'mesh'")
         if not self.base_z < 0.0 < self.top_z:
             raise ValueError(f"structure.base_z = {self.base_z:g}, top_z = {self.top_z:g}: "
                              "the column must cross the waterline (base_z < 0 < top_z)")
@@ -156,6 +211,8 @@ class ContactSection(_Section):
     damping: float = Field(0.1, ge=0.0, le=1.0, description="fraction of critical damping")
     thickness: float = Field(0.5, gt=0.0, le=2.0,
                              description="contact distance as a fraction of the spacing")
+    sdf_resolution: float = Field(0.25, gt=0.0, le=1.0,
+                                  description="signed-distance grid spacing / particle spacing")
 
 
 class CaseConfig(_Section):
@@ -172,17 +229,21 @@ class CaseConfig(_Section):
         if self.method.name is not MethodName.SYMMETRIC:
             raise ValueError(f"method.name = {self.method.name.value!r}: not available yet in this "
                              "version (allowed: 'symmetric')")
-        if self.structure.shape is not StructureShape.CYLINDER:
-            raise ValueError(f"structure.shape = {self.structure.shape.value!r}: not available yet "
-                             "in this version (allowed: 'cylinder')")
-        if self.structure.model is not StructureModel.RIGID:
-            raise ValueError(f"structure.model = {self.structure.model.value!r}: not available yet "
-                             "in this version (allowed: 'rigid')")
+        if self.case.dimension == 2 and (self.structure.shape is not StructureShape.CYLINDER
+                                         or self.structure.model is not StructureModel.RIGID):
+            raise ValueError(f"structure.shape = {self.structure.shape.value!r}, model = "
+                             f"{self.structure.model.value!r}: dimension = 2 (plane strain) "
+                             "supports only the rigid 'cylinder' (a flat wall)")
         if self.case.dimension == 2 and self.environment.water:
             raise ValueError("environment.water = true: buoyancy needs dimension = 3")
         return self
 
     # convenience -----------------------------------------------------------------
+    @property
+    def static_friction(self) -> float:
+        s = self.structure.static_friction
+        return self.structure.friction if s < 0 else s
+
     @property
     def smoothing_length(self) -> float:
         """h of the chosen kernel (m): cubic h = f*dx (support 2h), quartic h = 2 f dx (support h)."""

@@ -1,37 +1,76 @@
-"""Contact loop driver: every particle against the structure's signed-distance function."""
+"""Contact loop driver: every particle against the structure's signed-distance function.
+
+The structure is either the exact smooth column (ANALYTIC) or a signed-distance grid (GRID).
+A structure that moves (the beam column) is described by the offset (ux, uy) and twist rz of
+its axis at the waterline and their rates: the query point is mapped into the structure's
+undeformed frame, the normal back to the world frame, and friction and damping act on the
+velocity relative to the surface.
+"""
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit, prange
 
 from ..geometry.cylinder import cylinder_sdf
+from ..geometry.sdf import sample
 from .penalty import penalty_force
+
+ANALYTIC = 0
+GRID = 1
 
 
 @njit(cache=True, parallel=True)
-def contact_pass(x, v, mass, ignore, radius, dim, k, zeta, mu, r_c, dt, force, point):
-    """force[i] = contact force on particle i (N); point[i] = its surface point (m).
+def contact_pass(x, v, mass, ignore, kind, radius, dim, origin, h, dist, grad, face,
+                 motion, k, zeta, mu_s, mu_d, r_c, dt, force, point, face_out):
+    """force[i] = contact force on particle i (N); point[i] = its surface point (m);
+    face_out[i] = index of the structure face it touches (-1 if none).
 
+    motion = (ux, uy, rz, vx, vy, wz) of the structure's axis at the waterline.
     ``ignore[i]`` excludes a particle (failed particles when failed_contact is off).
     """
     n = x.shape[0]
+    ux, uy, rz, sx, sy, wz = motion[0], motion[1], motion[2], motion[3], motion[4], motion[5]
+    c = math.cos(rz)
+    s = math.sin(rz)
     for i in prange(n):
         force[i, 0] = 0.0
         force[i, 1] = 0.0
         force[i, 2] = 0.0
+        face_out[i] = -1
         if ignore[i]:
             continue
-        d, n0, n1, n2 = cylinder_sdf(x[i, 0], x[i, 1], x[i, 2], radius, dim)
+        # into the structure frame: subtract the offset, rotate by -rz
+        y0 = x[i, 0] - ux
+        y1 = x[i, 1] - uy
+        q0 = c * y0 + s * y1
+        q1 = -s * y0 + c * y1
+        q2 = x[i, 2]
+        f = -1
+        if kind == ANALYTIC:
+            d, m0, m1, m2 = cylinder_sdf(q0, q1, q2, radius, dim)
+        else:
+            d, m0, m1, m2, f = sample(origin, h, dist, grad, face, q0, q1, q2)
         if d >= r_c:
             continue
-        f0, f1, f2 = penalty_force(d, n0, n1, n2, v[i, 0], v[i, 1], v[i, 2], mass[i], k, zeta,
-                                   mu, r_c, dt)
+        if kind == ANALYTIC and dist.size > 0:
+            f = sample(origin, h, dist, grad, face, q0, q1, q2)[4]
+        n0 = c * m0 - s * m1
+        n1 = s * m0 + c * m1
+        n2 = m2
+        # velocity of the surface at the particle: axis translation + twist
+        w0 = v[i, 0] - (sx - wz * y1)
+        w1 = v[i, 1] - (sy + wz * y0)
+        f0, f1, f2 = penalty_force(d, n0, n1, n2, w0, w1, v[i, 2], mass[i], k, zeta, mu_s,
+                                   mu_d, r_c, dt)
         force[i, 0] = f0
         force[i, 1] = f1
         force[i, 2] = f2
         point[i, 0] = x[i, 0] - d * n0
         point[i, 1] = x[i, 1] - d * n1
         point[i, 2] = x[i, 2] - d * n2
+        face_out[i] = f
 
 
 @njit(cache=True)
@@ -55,3 +94,55 @@ def support_reaction(force, point, base):
         out[4] += r2 * f0 - r0 * f2
         out[5] += r0 * f1 - r1 * f0
     return out
+
+
+@njit(cache=True)
+def accumulate_faces(force, face_of, dt, face_impulse):
+    """face_impulse[f] += -force_i dt for every particle touching face f (N s, on the structure)."""
+    for i in range(force.shape[0]):
+        f = face_of[i]
+        if f >= 0:
+            face_impulse[f, 0] -= force[i, 0] * dt
+            face_impulse[f, 1] -= force[i, 1] * dt
+            face_impulse[f, 2] -= force[i, 2] * dt
+
+
+@njit(cache=True)
+def accumulate_panels(force, point, face_of, origin, size, dt, panel_impulse):
+    """Bin the contact forces (on the structure) into cubes of side ``size`` (m) from ``origin``."""
+    nx, ny, nz = panel_impulse.shape[:3]
+    for i in range(force.shape[0]):
+        if face_of[i] < 0 and force[i, 0] == 0.0 and force[i, 1] == 0.0 and force[i, 2] == 0.0:
+            continue
+        a = int(math.floor((point[i, 0] - origin[0]) / size))
+        b = int(math.floor((point[i, 1] - origin[1]) / size))
+        c = int(math.floor((point[i, 2] - origin[2]) / size))
+        if 0 <= a < nx and 0 <= b < ny and 0 <= c < nz:
+            for q in range(3):
+                panel_impulse[a, b, c, q] -= force[i, q] * dt
+
+
+def signed_distances(structure, position):
+    """Signed distance of each point to the structure's surface (m), in its current pose."""
+    d = np.empty(position.shape[0])
+    _distances(np.ascontiguousarray(position), structure.kind, structure.radius,
+               structure.dim, *sdf_arrays(structure), d)
+    return d
+
+
+def sdf_arrays(structure):
+    """(origin, spacing, distance, gradient, face) of the structure's grid (empty in 2D)."""
+    sdf = structure.sdf
+    if sdf is None:
+        return (np.zeros(3), 1.0, np.zeros((0, 0, 0)), np.zeros((0, 0, 0, 3)),
+                np.zeros((0, 0, 0), dtype=np.int32))
+    return sdf.origin, sdf.spacing, sdf.distance, sdf.gradient, sdf.face
+
+
+@njit(cache=True, parallel=True)
+def _distances(x, kind, radius, dim, origin, h, dist, grad, face, out):
+    for i in prange(x.shape[0]):
+        if kind == ANALYTIC:
+            out[i] = cylinder_sdf(x[i, 0], x[i, 1], x[i, 2], radius, dim)[0]
+        else:
+            out[i] = sample(origin, h, dist, grad, face, x[i, 0], x[i, 1], x[i, 2])[0]

@@ -15,6 +15,7 @@ class Frame:
     state: object
     reaction: np.ndarray       # (6,) Fx Fy Fz Mx My Mz, interval mean
     energy: dict
+    face_pressure: np.ndarray | None = None   # (faces,) Pa, interval mean
 
 
 class Writer(Protocol):

@@ -9,6 +9,8 @@ from xml.sax.saxutils import quoteattr
 import meshio
 import numpy as np
 
+from .vtp import write_vtp
+
 
 
 def _von_mises(stress: np.ndarray) -> np.ndarray:
@@ -32,52 +34,49 @@ def particle_fields(model, state) -> dict[str, np.ndarray]:
     }
 
 
-def cylinder_surface(radius: float, z0: float, z1: float, segments: int = 64):
-    """Triangulated lateral surface of the column (points, triangles)."""
-    ang = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
-    ring = np.stack([radius * np.cos(ang), radius * np.sin(ang)], axis=1)
-    pts = np.vstack([np.column_stack([ring, np.full(segments, z0)]),
-                     np.column_stack([ring, np.full(segments, z1)])])
-    k = np.arange(segments)
-    k1 = (k + 1) % segments
-    tris = np.vstack([np.column_stack([k, k1, k + segments]),
-                      np.column_stack([k1, k1 + segments, k + segments])])
-    return pts, tris
-
-
 class VTKWriter:
-    """particles.pvd + vtk/particles_NNNNN.vtu; vtk/structure.vtu written once."""
+    """particles.pvd + vtk/particles_NNNNN.vtu, and vtk/structure_NNNNN.vtp with the contact
+    pressure on every face of the structure (mean over the last output interval, peak so far,
+    impulse so far) as part 1 of the same time step."""
 
-    def __init__(self, out_dir, structure_mesh=None):
+    def __init__(self, out_dir, structure=None):
         self.out_dir = Path(out_dir)
         self.vtk_dir = self.out_dir / "vtk"
-        self.structure_mesh = structure_mesh
-        self.entries: list[tuple[float, str]] = []
+        self.structure = structure if getattr(structure, "mesh", None) is not None else None
+        self.entries: list[tuple[float, str, str | None]] = []
 
     def open(self):
         self.vtk_dir.mkdir(parents=True, exist_ok=True)
-        if self.structure_mesh is not None:
-            pts, tris = self.structure_mesh
-            meshio.write(self.vtk_dir / "structure.vtu",
-                         meshio.Mesh(pts, [("triangle", tris)]), binary=True)
 
     def write(self, frame):
-        name = f"particles_{len(self.entries):05d}.vtu"
+        k = len(self.entries)
+        name = f"particles_{k:05d}.vtu"
         x = frame.state.position
         cells = [("vertex", np.arange(x.shape[0]).reshape(-1, 1))]
         mesh = meshio.Mesh(x, cells, point_data=particle_fields(frame.model, frame.state))
         meshio.write(self.vtk_dir / name, mesh, binary=True)
-        self.entries.append((frame.t, f"vtk/{name}"))
+        sname = None
+        if self.structure is not None:
+            s = self.structure
+            sname = f"structure_{k:05d}.vtp"
+            offset = np.array([s.motion[0], s.motion[1], 0.0])
+            write_vtp(self.vtk_dir / sname, np.asarray(s.mesh.vertices) + offset, s.mesh.faces,
+                      {"contact_pressure": frame.face_pressure,
+                       "peak_contact_pressure": s.face_peak_pressure,
+                       "contact_impulse": s.face_impulse,
+                       "face_area": s.face_area})
+        self.entries.append((frame.t, f"vtk/{name}", f"vtk/{sname}" if sname else None))
         self._write_pvd()
 
     def _write_pvd(self):
         lines = ['<?xml version="1.0"?>',
                  '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',
                  "  <Collection>"]
-        for t, f in self.entries:
+        for t, f, sf in self.entries:
             lines.append(f'    <DataSet timestep="{t:.9g}" group="" part="0" file={quoteattr(f)}/>')
-        if self.structure_mesh is not None:
-            lines.append('    <DataSet timestep="0" group="" part="1" file="vtk/structure.vtu"/>')
+            if sf:
+                lines.append(f'    <DataSet timestep="{t:.9g}" group="" part="1" '
+                             f'file={quoteattr(sf)}/>')
         lines += ["  </Collection>", "</VTKFile>", ""]
         tmp = self.out_dir / "particles.pvd.tmp"
         tmp.write_text("\n".join(lines))

@@ -6,40 +6,62 @@ import numpy as np
 from ..config.schema import CaseConfig
 from ..constitutive.failure import failed_mode_code
 from ..contact.penalty import penalty_stiffness
+from ..errors import CaseError
 from ..geometry.ice_sheet import sample_sheet
+from ..geometry.shapes import build_structure, front_x
+from ..structure.structure import build_structure_model
 from ..sph.kernels import kernel_code, kernel_w, support_factor
 from .materials import IceMaterial
 from .model import Control, Model, State
 
 
-def ice_sheet_particles(case: CaseConfig):
-    """Lattice of the case's ice field in front of the column (PHYSICS.md section 1)."""
+def ice_bottom(case: CaseConfig) -> float:
+    """z of the sheet's underside: centred on z = 0, or at the hydrostatic draft in water."""
     ice = case.ice
-    radius = 0.5 * case.structure.diameter
-    if case.case.dimension == 2:
-        z_bottom = -0.5 * ice.thickness
-    elif case.environment.water:
-        z_bottom = -ice.material.density / case.environment.water_density * ice.thickness
+    if case.case.dimension == 3 and case.environment.water:
+        return -ice.material.density / case.environment.water_density * ice.thickness
+    return -0.5 * ice.thickness
+
+
+def ice_sheet_particles(case: CaseConfig, geometry=None):
+    """Lattice of the case's ice field, its front edge ``ice.gap`` in front of the point of
+    the structure that the drifting ice reaches first (PHYSICS.md section 1)."""
+    ice = case.ice
+    z0 = ice_bottom(case)
+    if geometry is None or case.case.dimension == 2:
+        front = -0.5 * case.structure.diameter
     else:
-        z_bottom = -0.5 * ice.thickness
+        front = front_x(geometry, z0, z0 + ice.thickness, 0.5 * ice.width)
     lat = sample_sheet(ice.length, ice.width, ice.thickness, ice.spacing,
-                       x_front=-radius - ice.gap,
-                       z_bottom=z_bottom, boundary_layers=ice.boundary_layers,
-                       dim=case.case.dimension)
+                       x_front=front - ice.gap, z_bottom=z0,
+                       boundary_layers=ice.boundary_layers, dim=case.case.dimension)
     return lat.position, lat.boundary
 
 
 def build(case: CaseConfig, position: np.ndarray | None = None,
           boundary: np.ndarray | None = None, velocity: np.ndarray | None = None):
-    """Return (model, state, control). Without ``position`` the case's ice sheet is sampled;
-    ``velocity`` (N,3) overrides the initial drift velocity (verification cases)."""
-    if position is None:
-        position, boundary = ice_sheet_particles(case)
-    position = np.ascontiguousarray(position, dtype=np.float64)
-    n = position.shape[0]
-    if boundary is None:
-        boundary = np.zeros(n, dtype=np.uint8)
+    """Return (model, state, control, structure). Without ``position`` the case's ice sheet
+    is sampled; ``velocity`` (N,3) overrides the initial drift velocity (verification cases).
+    Particles within the contact distance of the structure are removed (a mesh placed
+    inside the ice field cuts its hole)."""
     dim = case.case.dimension
+    geometry = build_structure(case.structure) if dim == 3 else None
+    if position is None:
+        position, boundary = ice_sheet_particles(case, geometry)
+    position = np.ascontiguousarray(position, dtype=np.float64)
+    if boundary is None:
+        boundary = np.zeros(position.shape[0], dtype=np.uint8)
+    structure = build_structure_model(case, geometry, position.min(axis=0),
+                                      position.max(axis=0), dim)
+    keep = clear_of_structure(structure, position, case.contact.thickness * case.ice.spacing)
+    if not keep.all():
+        position = np.ascontiguousarray(position[keep])
+        boundary = boundary[keep]
+        if velocity is not None:
+            velocity = velocity[keep]
+    if position.shape[0] == 0:
+        raise CaseError("no ice particle lies outside the structure")
+    n = position.shape[0]
     dx = case.ice.spacing
     mat = IceMaterial.from_config(case.ice.material, case.ice.failure)
     kind = kernel_code(case.method.kernel)
@@ -68,6 +90,7 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
         contact_damping=case.contact.damping,
         contact_distance=case.contact.thickness * dx,
         friction=case.structure.friction,
+        static_friction=case.static_friction,
         viscosity_alpha=case.method.viscosity_alpha,
         viscosity_beta=case.method.viscosity_beta,
         artificial_stress=case.method.artificial_stress,
@@ -80,4 +103,11 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
         drift = np.array([drift[0], drift[2], 0.0])
     v0 = drift if velocity is None else velocity
     state = State.initial(model, v0)
-    return model, state, Control(drift_velocity=drift)
+    return model, state, Control(drift_velocity=drift), structure
+
+
+def clear_of_structure(structure, position, distance):
+    """Mask of the particles farther than ``distance`` from the structure's surface."""
+    from ..contact.loops import signed_distances
+    d = signed_distances(structure, position)
+    return d >= distance

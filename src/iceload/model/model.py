@@ -32,7 +32,8 @@ class Model:
     contact_stiffness: float     # N/m
     contact_damping: float       # fraction of critical
     contact_distance: float      # m
-    friction: float
+    friction: float              # dynamic Coulomb coefficient
+    static_friction: float
     viscosity_alpha: float
     viscosity_beta: float
     artificial_stress: float
@@ -68,6 +69,7 @@ class State:
     acceleration: np.ndarray     # (N, 3) internal (SPH) acceleration
     contact_force: np.ndarray    # (N, 3) N on each particle
     contact_point: np.ndarray    # (N, 3)
+    contact_face: np.ndarray     # (N,) int32, structure face touched (-1: none)
     stress_work: np.ndarray      # (N,) J, cumulative V sigma:D dt
     plastic_work: np.ndarray     # (N,) J
     newly_failed: np.ndarray     # (N,) uint8 scratch
@@ -93,6 +95,7 @@ class State:
                    acceleration=np.zeros((n, 3)),
                    contact_force=np.zeros((n, 3)),
                    contact_point=np.zeros((n, 3)),
+                   contact_face=np.full(n, -1, dtype=np.int32),
                    stress_work=np.zeros(n),
                    plastic_work=np.zeros(n),
                    newly_failed=np.zeros(n, dtype=np.uint8),

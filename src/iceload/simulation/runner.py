@@ -15,12 +15,11 @@ import numpy as np
 from .._version import __version__
 from ..config.loader import case_to_toml
 from ..config.schema import CaseConfig
-from ..contact.loops import support_reaction
 from ..errors import SimulationBlowup
 from ..io.base import Frame
 from ..io.csv import EnergyWriter, LoadsWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
-from ..io.vtk import VTKWriter, cylinder_surface
+from ..io.vtk import VTKWriter
 from ..model.builder import build
 from ..references import iso19906_range
 from ..sph.formulations import make_formulation
@@ -70,18 +69,17 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
     _set_threads(threads)
     wall0 = time.perf_counter()
 
-    model, state, control = build(case)
+    model, state, control, structure = build(case)
     formulation = make_formulation(case.method.name, model)
-    solver = SPHSolver(model, formulation, case.method.neighbor_skin)
+    solver = SPHSolver(model, formulation, case.method.neighbor_skin, structure)
     cfl = case.time.cfl
-    dt_stable = formulation.stable_dt(state, cfl, max_speed(state.velocity))
+    dt_stable = solver.stable_dt(state, cfl, max_speed(state.velocity))
     solver.initialize(state, control, dt_stable)
     account = EnergyAccount(model, state, solver)
 
     width = case.structure.diameter
     references = iso19906_range(width, case.ice.thickness) if model.dim == 3 else {}
-    structure = (cylinder_surface(model.column_radius, case.structure.base_z,
-                                  case.structure.top_z) if model.dim == 3 else None)
+    pressure = LocalPressure(structure)
     loads_w, energy_w = LoadsWriter(out), EnergyWriter(out)
     vtk_w = VTKWriter(out, structure) if case.time.snapshot_interval > 0 else None
     writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
@@ -103,8 +101,9 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
         bar = tqdm(total=t_end, unit="s", unit_scale=False, dynamic_ncols=True,
                    bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]{postfix}")
 
-    def frame(reaction):
-        return Frame(state.t, state.step, model, state, reaction, account(state))
+    def frame(reaction, interval=0.0):
+        faces = pressure.faces(interval)
+        return Frame(state.t, state.step, model, state, reaction, account(state), faces)
 
     f0 = frame(np.zeros(6))
     loads_w.write(f0)
@@ -117,18 +116,18 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
         while state.t < t_end * (1.0 - 1e-12):
             if case.time.max_steps and state.step >= case.time.max_steps:
                 break
-            dt_stable = formulation.stable_dt(state, cfl, max_speed(state.velocity))
+            dt_stable = solver.stable_dt(state, cfl, max_speed(state.velocity))
             dt = dt_stable
             if t_end - state.t < dt:
                 dt = max(t_end - state.t, 1e-3 * dt_stable)
             solver.step(state, control, dt)
-            reaction = support_reaction(state.contact_force, state.contact_point,
-                                        model.base_point)
+            reaction = structure.reaction(state)
             interval_sum += reaction * dt
             interval_time += dt
             peak_step = max(peak_step, math.hypot(reaction[0], reaction[1]))
             if state.t >= next_out - 1e-9 * out_dt or state.t >= t_end * (1 - 1e-12):
-                fr = frame(interval_sum / interval_time)
+                fr = frame(interval_sum / interval_time, interval_time)
+                pressure.panels(interval_time, state.t)
                 check_state(model, state, fr.energy)
                 loads_w.write(fr)
                 energy_w.write(fr)
@@ -149,7 +148,7 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
                                     refresh=False)
                 bar.refresh()
         if vtk_w and vtk_w.entries and vtk_w.entries[-1][0] < state.t:
-            vtk_w.write(frame(last_row))
+            vtk_w.write(frame(last_row, 0.0))
     except SimulationBlowup as exc:
         status, message = "blown_up", str(exc)
     except KeyboardInterrupt:
@@ -166,6 +165,7 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
     energy = read_csv(out / "energy.csv")
     summary = _summary(case, model, state, solver, loads, energy, wall, dt_stable, peak_step,
                        references, status, message)
+    summary.update(pressure.summary())
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     title = f"{case.case.name} - {case.method.name.value}, spacing {case.ice.spacing:g} m"
     plot_loads(loads, out / "loads.png", title, references)
@@ -174,6 +174,44 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
     if status == "blown_up":
         raise SimulationBlowup(f"{message}; results up to then are in {out}")
     return RunResult(out, summary, loads, energy)
+
+
+class LocalPressure:
+    """Face pressures for the VTP frames and the local-pressure history: the peak of the mean
+    contact force over an output interval on any 0.5 m cube of the structure's surface,
+    divided by the panel area 0.25 m^2 (an equivalent of a 0.5 x 0.5 m design panel)."""
+
+    def __init__(self, structure):
+        self.structure = structure
+        self.active = getattr(structure, "mesh", None) is not None
+        self._last = structure.panel_impulse.copy() if self.active else None
+        self.peak = 0.0
+        self.time_of_peak = 0.0
+
+    def faces(self, interval):
+        if not self.active:
+            return None
+        if interval <= 0.0:
+            return np.zeros(len(self.structure.face_area))
+        return self.structure.interval_face_pressure(interval)
+
+    def panels(self, interval, t):
+        if not self.active or interval <= 0.0:
+            return
+        imp = self.structure.panel_impulse
+        f = np.linalg.norm(imp - self._last, axis=-1) / interval
+        self._last[:] = imp
+        p = float(f.max()) / self.structure.panel_size ** 2 if f.size else 0.0
+        if p > self.peak:
+            self.peak, self.time_of_peak = p, t
+
+    def summary(self):
+        if not self.active:
+            return {}
+        return {"peak_local_pressure": self.peak,
+                "time_of_peak_local_pressure": self.time_of_peak,
+                "local_pressure_panel_m": self.structure.panel_size,
+                "structure_model": self.structure.model_name}
 
 
 def _summary(case, model, state, solver, loads, energy, wall, dt, peak_step, references,

@@ -3,24 +3,30 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact.loops import contact_pass
+from ..contact.loops import accumulate_faces, accumulate_panels, contact_pass, sdf_arrays
 from ..neighbors.verlet import VerletSearch
 from ..simulation.integrator import drift, kick
 
 
 class SPHSolver:
-    def __init__(self, model, formulation, skin_fraction: float):
+    def __init__(self, model, formulation, skin_fraction: float, structure):
         self.model = model
         self.formulation = formulation
+        self.structure = structure
         self.search = VerletSearch(model.support, skin_fraction * model.h)
         self.nlist = None
         n = model.num_particles
         self.p_ext = np.zeros(n)
         self.p_contact = np.zeros(n)
         self._never = np.zeros(n, dtype=np.uint8)
+        self._grid = sdf_arrays(structure)
         self.work_external = 0.0
         self.work_contact = 0.0
         self.viscous_dissipation = 0.0
+
+    def stable_dt(self, state, cfl: float, vmax: float) -> float:
+        """The formulation's CFL step, limited by the structure's own explicit limit."""
+        return min(self.formulation.stable_dt(state, cfl, vmax), self.structure.stable_dt())
 
     def initialize(self, state, control, dt):
         """Neighbors, stresses and forces at t = 0 (so the first kick has a^0)."""
@@ -30,10 +36,12 @@ class SPHSolver:
 
     def _contact(self, state, dt):
         m = self.model
+        s = self.structure
         ignore = self._never if m.failed_contact else state.failed
-        contact_pass(state.position, state.velocity, m.mass, ignore, m.column_radius, m.dim,
-                     m.contact_stiffness, m.contact_damping, m.friction, m.contact_distance, dt,
-                     state.contact_force, state.contact_point)
+        contact_pass(state.position, state.velocity, m.mass, ignore, s.kind, s.radius, m.dim,
+                     *self._grid, s.motion, m.contact_stiffness, m.contact_damping,
+                     m.static_friction, m.friction, m.contact_distance, dt,
+                     state.contact_force, state.contact_point, state.contact_face)
 
     def _kick(self, state, control, half_dt, after):
         m = self.model
@@ -50,6 +58,12 @@ class SPHSolver:
         self.formulation.internal_acceleration(state, self.nlist, dt)
         self.viscous_dissipation += dt * state.visc_power.sum()
         self._contact(state, dt)
+        s = self.structure
+        if s.mesh is not None:
+            accumulate_faces(state.contact_force, state.contact_face, dt, s.face_impulse)
+            accumulate_panels(state.contact_force, state.contact_point, state.contact_face,
+                              s.panel_origin, s.panel_size, dt, s.panel_impulse)
+        s.advance(state, dt)
         self._kick(state, control, 0.5 * dt, False)
         state.t += dt
         state.step += 1

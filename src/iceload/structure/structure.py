@@ -1,0 +1,134 @@
+"""The structure during a run: geometry, signed-distance grid, motion and support reaction.
+
+``RigidStructure`` is fixed: its support reaction is the sum of the contact forces (moments
+about the base point). ``BeamStructure`` carries the same surface on an elastic Timoshenko
+column (structure/beam.py) fixed at the base: the contact forces load the column, the surface
+moves with the column's axis at the waterline, and the support reaction is the column's base
+reaction, so the column's vibration appears in the load history.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..contact.loops import ANALYTIC, GRID, support_reaction
+from ..geometry.sdf import build_sdf
+
+PANEL = 0.5          # m, side of the local-pressure panels
+
+
+class RigidStructure:
+    model_name = "rigid"
+
+    def __init__(self, case, geometry, sdf, dim):
+        self.case = case
+        self.geometry = geometry
+        self.sdf = sdf
+        self.dim = dim
+        self.kind = ANALYTIC if geometry.analytic_cylinder else GRID
+        self.radius = geometry.radius
+        self.base_point = np.array([0.0, 0.0, case.structure.base_z])
+        self.motion = np.zeros(6)       # (ux, uy, rz, vx, vy, wz) of the axis at z = 0
+        mesh = geometry.merged()
+        self.mesh = mesh
+        self.face_area = np.asarray(mesh.area_faces, dtype=np.float64)
+        self.face_normal = np.asarray(mesh.face_normals, dtype=np.float64)
+        self.face_impulse = np.zeros((len(mesh.faces), 3))
+        self.face_peak_pressure = np.zeros(len(mesh.faces))
+        self._face_interval = np.zeros((len(mesh.faces), 3))
+        lo = sdf.origin
+        hi = sdf.origin + sdf.spacing * (np.array(sdf.shape) - 1)
+        self.panel_origin = lo
+        self.panel_size = PANEL
+        self.panel_impulse = np.zeros(tuple(int(v) for v in np.ceil((hi - lo) / PANEL)) + (3,))
+
+    def stable_dt(self) -> float:
+        return np.inf
+
+    def advance(self, state, dt) -> None:
+        """Move the structure over dt under the current contact forces (rigid: nothing)."""
+
+    def reaction(self, state) -> np.ndarray:
+        return support_reaction(state.contact_force, state.contact_point, self.base_point)
+
+    def interval_face_pressure(self, interval: float) -> np.ndarray:
+        """Mean normal contact pressure (Pa, compression positive) on each face over the last
+        output interval; updates the running peak and resets the interval accumulator."""
+        fi = self.face_impulse - self._face_interval
+        self._face_interval[:] = self.face_impulse
+        p = -(fi * self.face_normal).sum(axis=1) / (self.face_area * max(interval, 1e-300))
+        np.maximum(self.face_peak_pressure, p, out=self.face_peak_pressure)
+        return p
+
+
+class BeamStructure(RigidStructure):
+    model_name = "beam"
+
+    def __init__(self, case, geometry, sdf, dim):
+        from .beam import BeamColumn, BeamProperties
+        super().__init__(case, geometry, sdf, dim)
+        st = case.structure
+        props = BeamProperties.from_config(st.beam, st.diameter)
+        self.column = BeamColumn(props, st.base_z, st.top_z, st.beam.elements,
+                                 st.beam.damping_ratio)
+        self.beam_state = self.column.initial_state()
+        self._nodal = np.zeros((self.column.n_nodes, 6))
+
+    def stable_dt(self) -> float:
+        return self.column.stable_dt()
+
+    def advance(self, state, dt) -> None:
+        touching = state.contact_face >= 0
+        loads = self.column.distribute(state.contact_point[touching],
+                                       -state.contact_force[touching])
+        self.column.step(self.beam_state, loads, dt)
+        ux, uy, rz = self.column.lateral_offset(self.beam_state, 0.0)
+        vx, vy, wz = self.column.lateral_velocity(self.beam_state, 0.0)
+        self.motion[:] = (ux, uy, rz, vx, vy, wz)
+
+    def reaction(self, state) -> np.ndarray:
+        return self.column.base_reaction(self.beam_state)
+
+
+def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
+    """SDF grid over the region the ice can reach and the column model (rigid or beam)."""
+    if dim == 2:
+        return Wall2D(case)
+    dx = case.ice.spacing
+    band = max(2.0 * case.smoothing_length, 4.0 * dx)
+    margin = band + 2.0 * dx
+    lo = np.array(ice_lo, dtype=float) - margin
+    hi = np.array(ice_hi, dtype=float) + margin
+    # the ice can ride up and down the structure: give the grid room above and below
+    reach = 2.0 + case.ice.thickness
+    lo[2] = min(lo[2], -reach)
+    hi[2] = max(hi[2], reach)
+    b_lo = np.min([m.bounds[0] for m in geometry.components], axis=0) - margin
+    b_hi = np.max([m.bounds[1] for m in geometry.components], axis=0) + margin
+    lo = np.maximum(lo, b_lo)
+    hi = np.maximum(np.minimum(hi, b_hi), lo + dx)
+    sdf = build_sdf(geometry.components, lo, hi, case.contact.sdf_resolution * dx, band)
+    cls = BeamStructure if case.structure.model.value == "beam" else RigidStructure
+    return cls(case, geometry, sdf, dim)
+
+
+class Wall2D:
+    """Plane strain: the column is its front face, a rigid flat wall at x = -D/2."""
+    model_name = "rigid"
+    kind = ANALYTIC
+
+    def __init__(self, case):
+        self.radius = 0.5 * case.structure.diameter
+        self.dim = 2
+        self.base_point = np.array([0.0, 0.0, case.structure.base_z])
+        self.motion = np.zeros(6)
+        self.sdf = None
+        self.mesh = None
+
+    def stable_dt(self):
+        return np.inf
+
+    def advance(self, state, dt):
+        pass
+
+    def reaction(self, state):
+        return support_reaction(state.contact_force, state.contact_point, self.base_point)
