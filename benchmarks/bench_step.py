@@ -87,11 +87,35 @@ def profile(model, state, control, form, solver, dt, steps):
         m.kernel, m.dim, nl.offsets, nl.indices, skip, m.material_table, m.viscosity_alpha,
         m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
         state.art_stress, state.acceleration, state.visc_power))
-    clock("contact", lambda: solver._contact(state, dt))
+    clock("contact (exact cylinder)", lambda: solver._contact(state, dt))
+    clock("contact (SDF grid, ring)", grid_contact(model, state, dt))
     clock("kick x2 + drift", lambda: (solver._kick(state, control, 0.5 * dt, True),
                                       solver._kick(state, control, 0.5 * dt, False)))
     clock("neighbor rebuild", lambda: solver.search.allocate(state.position))
     return out
+
+
+def grid_contact(model, state, dt):
+    """The contact pass of the same particles against the ring add-on's signed-distance grid,
+    the lattice centred on the column so that every particle does the trilinear lookup."""
+    from iceload.contact.loops import contact_pass, sdf_arrays
+    from iceload.geometry.shapes import build_structure
+    from iceload.structure.structure import build_structure_model
+    case = iceload.load_case("demo", {"structure.shape": "ring", "ice.spacing": model.spacing})
+    x = state.position - state.position.mean(axis=0)
+    geom = build_structure(case.structure)
+    structure = build_structure_model(case, geom, x.min(axis=0), x.max(axis=0), 3)
+    grid = sdf_arrays(structure)
+    ignore = np.zeros(len(x), dtype=np.uint8)
+    face = np.zeros(len(x), dtype=np.int32)
+    force = np.zeros_like(x)
+    point = np.zeros_like(x)
+
+    def run():
+        contact_pass(x, state.velocity, model.mass, ignore, structure.kind, structure.radius, 3,
+                     *grid, structure.motion, model.contact_stiffness, 0.1, 0.01, 0.01,
+                     model.contact_distance, dt, force, point, face)
+    return run
 
 
 def main():
@@ -120,11 +144,11 @@ def main():
             ref = (model, state, control, form, solver, dt)
     if ref is not None:
         prof = profile(*ref, steps=max(20, args.steps // 4))
-        total = sum(v for k, v in prof.items() if k != "neighbor rebuild")
-        print("\nprofile of one step, 60x60x5 lattice (neighbor rebuild shown per build):")
+        sph = prof["deformation+stress"] + prof["corrected stress"] + prof["momentum"]
+        print("\nprofile of one step, 60x60x5 lattice, as a share of the SPH passes "
+              "(neighbor rebuild per build):")
         for k, v in prof.items():
-            share = f"{100 * v / total:5.1f} %" if k != "neighbor rebuild" else "  (per build)"
-            print(f"  {k:20s} {v * 1e3:8.3f} ms  {share}")
+            print(f"  {k:26s} {v * 1e3:8.3f} ms  {100 * v / sph:6.1f} %")
 
 
 if __name__ == "__main__":

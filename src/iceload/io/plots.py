@@ -31,7 +31,7 @@ def plot_loads(loads: dict, path: Path, title: str, references: dict | None = No
     plt.close(fig)
 
 
-def plot_displacement(model, state, path: Path, title: str):
+def plot_displacement(model, state, path: Path, title: str, outline=None):
     u = np.linalg.norm(state.position - model.position0, axis=1)
     x = state.position
     fig, ax = plt.subplots(figsize=(7, 6))
@@ -39,7 +39,11 @@ def plot_displacement(model, state, path: Path, title: str):
         order = np.argsort(x[:, 2])       # top layer drawn last
         sc = ax.scatter(x[order, 0], x[order, 1], c=u[order], s=4, cmap="viridis",
                         marker="s", linewidths=0)
-        ax.add_patch(plt.Circle((0, 0), model.column_radius, color="0.4", zorder=3))
+        if outline:
+            for line in outline:
+                ax.fill(line[:, 0], line[:, 1], color="0.4", zorder=3, lw=0)
+        else:
+            ax.add_patch(plt.Circle((0, 0), model.column_radius, color="0.4", zorder=3))
         ax.set_ylabel("y (m)")
         ax.set_aspect("equal")
     else:

@@ -169,8 +169,9 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     title = f"{case.case.name} - {case.method.name.value}, spacing {case.ice.spacing:g} m"
     plot_loads(loads, out / "loads.png", title, references)
+    outline = structure.waterline_outline() if hasattr(structure, "waterline_outline") else None
     plot_displacement(model, state, out / "displacement.png",
-                      f"{title}: displacement at t = {state.t:.3f} s")
+                      f"{title}\ndisplacement at t = {state.t:.3f} s", outline)
     if status == "blown_up":
         raise SimulationBlowup(f"{message}; results up to then are in {out}")
     return RunResult(out, summary, loads, energy)

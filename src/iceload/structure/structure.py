@@ -44,6 +44,15 @@ class RigidStructure:
     def stable_dt(self) -> float:
         return np.inf
 
+    def waterline_outline(self, z: float = 0.0) -> list:
+        """Closed polylines (k, 2) of the structure's section at height z (for plan views)."""
+        lines = []
+        for m in self.geometry.components:
+            sec = m.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
+            if sec is not None:
+                lines += [np.asarray(d)[:, :2] for d in sec.discrete]
+        return lines
+
     def advance(self, state, dt) -> None:
         """Move the structure over dt under the current contact forces (rigid: nothing)."""
 
