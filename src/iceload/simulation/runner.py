@@ -17,7 +17,7 @@ from ..config.loader import case_to_toml
 from ..config.schema import CaseConfig
 from ..errors import SimulationBlowup
 from ..io.base import Frame
-from ..io.csv import EnergyWriter, LoadsWriter, read_csv
+from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
 from ..io.vtk import VTKWriter
 from ..model.builder import build
@@ -79,7 +79,7 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
 
     width = case.structure.diameter
     references = iso19906_range(width, case.ice.thickness) if model.dim == 3 else {}
-    pressure = LocalPressure(structure)
+    pressure = LocalPressure(structure, out)
     loads_w, energy_w = LoadsWriter(out), EnergyWriter(out)
     vtk_w = VTKWriter(out, structure) if case.time.snapshot_interval > 0 else None
     writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
@@ -159,6 +159,7 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
             bar.close()
         for w in writers:
             w.close()
+        pressure.close()
 
     wall = time.perf_counter() - wall0
     loads = read_csv(out / "loads.csv")
@@ -178,16 +179,26 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
 
 
 class LocalPressure:
-    """Face pressures for the VTP frames and the local-pressure history: the peak of the mean
-    contact force over an output interval on any 0.5 m cube of the structure's surface,
-    divided by the panel area 0.25 m^2 (an equivalent of a 0.5 x 0.5 m design panel)."""
+    """Face pressures for the VTP frames and the local-pressure history (local_pressure.csv:
+    time, peak panel pressure and the panel's centre): the largest mean contact force over an
+    output interval on any 0.5 m cube of a fixed grid over the structure's surface, divided by
+    the panel area 0.25 m^2 (our equivalent of a 0.5 x 0.5 m design panel)."""
 
-    def __init__(self, structure):
+    def __init__(self, structure, out_dir):
         self.structure = structure
         self.active = getattr(structure, "mesh", None) is not None
         self._last = structure.panel_impulse.copy() if self.active else None
         self.peak = 0.0
         self.time_of_peak = 0.0
+        self.writer = None
+        if self.active:
+            self.writer = RowWriter(Path(out_dir) / "local_pressure.csv",
+                                    ("time", "peak_panel_pressure", "x", "y", "z"))
+            self.writer.open()
+
+    def close(self):
+        if self.writer is not None:
+            self.writer.close()
 
     def faces(self, interval):
         if not self.active:
@@ -202,7 +213,13 @@ class LocalPressure:
         imp = self.structure.panel_impulse
         f = np.linalg.norm(imp - self._last, axis=-1) / interval
         self._last[:] = imp
-        p = float(f.max()) / self.structure.panel_size ** 2 if f.size else 0.0
+        if not f.size:
+            return
+        k = np.unravel_index(int(np.argmax(f)), f.shape)
+        size = self.structure.panel_size
+        p = float(f[k]) / size ** 2
+        centre = self.structure.panel_origin + (np.array(k) + 0.5) * size
+        self.writer.row([t, p, *centre])
         if p > self.peak:
             self.peak, self.time_of_peak = p, t
 

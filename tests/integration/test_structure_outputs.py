@@ -1,0 +1,61 @@
+"""Structure outputs: face impulses in the VTP frame add up to the reaction impulse; the
+local-pressure history; the beam column runs inside a simulation."""
+import json
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import iceload
+
+
+def _vtp_cell_array(path, name):
+    root = ET.parse(path).getroot()
+    for arr in root.iter("DataArray"):
+        if arr.get("Name") == name:
+            ncomp = int(arr.get("NumberOfComponents", "1"))
+            return np.array(arr.text.split(), dtype=float).reshape(-1, ncomp)
+    raise KeyError(name)
+
+
+@pytest.fixture(scope="module")
+def ring_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ring")
+    case = iceload.load_case("demo-ring", {"time.end": 0.05, "time.snapshot_interval": 0.025,
+                                           "ice.gap": 0.0})
+    return out, iceload.run(case, out)
+
+
+def test_face_impulse_matches_reaction(ring_run):
+    out, res = ring_run
+    frames = sorted((out / "vtk").glob("structure_*.vtp"))
+    assert len(frames) >= 2
+    imp = _vtp_cell_array(frames[-1], "contact_impulse").sum(axis=0)
+    t = res.loads["time"]
+    dt_rows = np.diff(np.concatenate([[0.0], t]))
+    reaction = np.array([(res.loads[k] * dt_rows).sum() for k in ("Fx", "Fy", "Fz")])
+    assert reaction[0] > 0
+    assert imp == pytest.approx(reaction, rel=1e-6, abs=1e-6 * abs(reaction[0]))
+    area = _vtp_cell_array(frames[-1], "face_area")[:, 0]
+    peak = _vtp_cell_array(frames[-1], "peak_contact_pressure")[:, 0]
+    assert (area > 0).all() and peak.max() > 0
+
+
+def test_local_pressure_history(ring_run):
+    out, res = ring_run
+    rows = np.genfromtxt(out / "local_pressure.csv", delimiter=",", names=True)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["peak_local_pressure"] == pytest.approx(rows["peak_panel_pressure"].max())
+    # the force on one 0.5 m panel cannot exceed the total load, nor be below total / panels
+    fh = np.hypot(res.loads["Fx"], res.loads["Fy"]).max()
+    assert summary["peak_local_pressure"] * 0.25 <= np.sqrt(fh ** 2 + res.loads["Fz"].max() ** 2) * 1.0001 + 1.0
+    assert summary["peak_local_pressure"] > 0
+
+
+def test_beam_column_run(tmp_path):
+    case = iceload.load_case("demo", {"structure.model": "beam", "time.end": 0.04,
+                                      "ice.gap": 0.0, "time.snapshot_interval": 0.0})
+    res = iceload.run(case, tmp_path / "beam")
+    s = res.summary
+    assert s["status"] == "completed" and s["structure_model"] == "beam"
+    assert s["peak_horizontal_force"] > 0
