@@ -37,7 +37,7 @@ def bar_impact(dim=3, length=1.0, width=0.1, spacing=0.025, v0=1.0, wall_radius=
     vel = np.zeros_like(pos)
     vel[:, 0] = v0
     model, state, control, structure = build(case, pos, None, vel)
-    form = make_formulation("symmetric", model)
+    form = make_formulation(case.method.name, model)
     solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
     E, nu, rho = 5.0e9, 0.33, 900.0
     c = np.sqrt(E / rho) if dim == 3 else np.sqrt(E / (rho * (1 - nu ** 2)))

@@ -82,6 +82,11 @@ class MethodSection(_Section):
     artificial_stress: float = Field(0.0, ge=0.0, le=1.0, description="Gray et al. epsilon (0 = off)")
     artificial_stress_exponent: float = Field(4.0, gt=0.0)
     neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
+    mls_ql: float = Field(0.01, ge=0.0, le=1.0,
+                          description="MLS moment-matrix regularisation (LS-DYNA QL)")
+    stabilization: float = Field(0.1, ge=0.0, le=10.0,
+                                 description="zero-energy-mode control coefficient (TL hourglass "
+                                             "and MLS incremental stabilisation)")
 
 
 class MaterialSection(_Section):
@@ -226,9 +231,9 @@ class CaseConfig(_Section):
 
     @model_validator(mode="after")
     def _supported(self) -> "CaseConfig":
-        if self.method.name is not MethodName.SYMMETRIC:
-            raise ValueError(f"method.name = {self.method.name.value!r}: not available yet in this "
-                             "version (allowed: 'symmetric')")
+        if self.method.name is MethodName.FEM:
+            raise ValueError("method.name = 'fem': not available yet in this version (allowed: "
+                             "'symmetric', 'total_lagrangian', 'mls')")
         if self.case.dimension == 2 and (self.structure.shape is not StructureShape.CYLINDER
                                          or self.structure.model is not StructureModel.RIGID):
             raise ValueError(f"structure.shape = {self.structure.shape.value!r}, model = "

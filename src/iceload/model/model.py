@@ -75,7 +75,7 @@ class State:
     newly_failed: np.ndarray     # (N,) uint8 scratch
     visc_power: np.ndarray       # (N,) W
     art_stress: np.ndarray       # (N, 3, 3) Gray artificial stress R_i (zeros if off)
-    energy: dict = field(default_factory=dict)
+    extra: dict = field(default_factory=dict)   # formulation-owned arrays (allocate())
 
     @classmethod
     def initial(cls, model: Model, velocity: np.ndarray) -> "State":

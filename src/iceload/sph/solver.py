@@ -31,6 +31,7 @@ class SPHSolver:
     def initialize(self, state, control, dt):
         """Neighbors, stresses and forces at t = 0 (so the first kick has a^0)."""
         self.nlist = self.search.allocate(state.position)
+        self.formulation.allocate(state)
         self.formulation.internal_acceleration(state, self.nlist, 0.0)
         self._contact(state, dt)
 

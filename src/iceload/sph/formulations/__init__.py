@@ -1,9 +1,31 @@
-"""SPH formulations: each module lists its passes, the fields it needs and its stable dt."""
-from .symmetric import SymmetricRenormalized
+"""SPH formulations: each module lists its passes, the fields it needs and its stable dt.
 
-FORMULATIONS = {"symmetric": SymmetricRenormalized}
+The protocol (see symmetric.py, the reference implementation):
+
+- ``__init__(model)``; ``name``; ``passes`` (names, in order); ``fields``;
+- ``allocate(state)``: add the formulation's own evolving per-particle arrays to
+  ``state.extra`` (called once by the solver before the first step);
+- ``skip_mask(state)``: particles out of the SPH sums;
+- ``stable_dt(state, cfl, vmax)``;
+- ``internal_acceleration(state, nlist, dt)``: advance stress, density and failure over dt
+  and fill ``state.acceleration`` (internal forces / mass), ``state.visc_power`` (W,
+  dissipation of viscosity and stabilisation), and accumulate ``state.stress_work`` and
+  ``state.plastic_work`` (J).
+"""
+from importlib import import_module
+
+FORMULATIONS = {
+    "symmetric": "iceload.sph.formulations.symmetric:SymmetricRenormalized",
+    "total_lagrangian": "iceload.sph.formulations.total_lagrangian:TotalLagrangian",
+    "mls": "iceload.sph.formulations.mls:MLSFormulation",
+}
+
+
+def formulation_class(name):
+    key = getattr(name, "value", name)
+    module, cls = FORMULATIONS[key].split(":")
+    return getattr(import_module(module), cls)
 
 
 def make_formulation(name, model):
-    key = getattr(name, "value", name)
-    return FORMULATIONS[key](model)
+    return formulation_class(name)(model)

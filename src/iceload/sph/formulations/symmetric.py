@@ -28,6 +28,9 @@ class SymmetricRenormalized:
         self.model = model
         self._no_skip = np.zeros(model.num_particles, dtype=np.uint8)
 
+    def allocate(self, state) -> None:
+        """No fields beyond the common State."""
+
     def skip_mask(self, state) -> np.ndarray:
         """Particles that left the SPH sums (failed, in the 'remove' mode)."""
         return state.failed if self.model.failed_mode == REMOVE else self._no_skip
