@@ -1,4 +1,4 @@
-"""Command line: iceload run | validate | cases | info.
+"""Command line: iceload run | validate | verify | cases | info.
 
 User errors (bad case, bad override, missing file) print one line and exit 2; a numerical
 blow-up prints its message and exits 3; everything written until then is kept.
@@ -24,6 +24,14 @@ def _parser() -> argparse.ArgumentParser:
     v = sub.add_parser("validate", help="print the resolved case or a clear error")
     v.add_argument("case")
     v.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    ver = sub.add_parser("verify", help="the verification suite: computed vs expected")
+    ver.add_argument("--out", default="results/verify", help="output directory")
+    ver.add_argument("--quick", action="store_true", help="coarse resolutions (minutes)")
+    ver.add_argument("--methods", nargs="+", default=None,
+                     help="formulations (default: all available)")
+    ver.add_argument("--cases", nargs="+", default=None,
+                     help="patch conservation bar plate cantilever (default: all)")
+    ver.add_argument("--threads", type=int, default=None)
     sub.add_parser("cases", help="list the built-in cases")
     sub.add_parser("info", help="version, numba, threads, cache location")
     return p
@@ -59,6 +67,26 @@ def _cmd_validate(args) -> int:
     return 0
 
 
+def _cmd_verify(args) -> int:
+    from .simulation.runner import _set_threads
+    from .verification.suite import CASES, METHODS, header, run_suite
+    for m in args.methods or []:
+        if m not in METHODS:
+            raise CaseError(f"--methods {m!r}: allowed {', '.join(METHODS)}")
+    names = [c[0] for c in CASES]
+    for c in args.cases or []:
+        if c not in names:
+            raise CaseError(f"--cases {c!r}: allowed {', '.join(names)}")
+    _set_threads(args.threads)
+    print(header())
+    checks = run_suite(args.out, args.quick, args.methods, args.cases,
+                       progress=lambda row: print(row, flush=True))
+    npass = sum(c.passed for c in checks)
+    print(f"{npass} passed, {len(checks) - npass} failed")
+    print(f"table and plots in {args.out}")
+    return 0 if npass == len(checks) else 1
+
+
 def _cmd_cases(args) -> int:
     from .config import builtin_cases
     for name, line in builtin_cases().items():
@@ -80,7 +108,8 @@ def _cmd_info(args) -> int:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    commands = {"run": _cmd_run, "validate": _cmd_validate, "cases": _cmd_cases, "info": _cmd_info}
+    commands = {"run": _cmd_run, "validate": _cmd_validate, "cases": _cmd_cases, "info": _cmd_info,
+                "verify": _cmd_verify}
     if args.command is None:
         args = _parser().parse_args(["run", *(argv or [])])
     try:

@@ -5,16 +5,7 @@ import pytest
 
 from conftest import bar_impact
 
-
-def _contact_measures(t, fx, area):
-    on = fx > 0.02 * fx.max()
-    first = np.argmax(on)
-    last = len(on) - 1 - np.argmax(on[::-1])
-    duration = t[last] - t[first]
-    # plateau: the middle half of the contact
-    a = first + (last - first) // 4
-    b = first + 3 * (last - first) // 4
-    return fx[a:b].mean() / area, duration
+from iceload.verification.impact import contact_measures as _contact_measures
 
 
 @pytest.mark.parametrize("dim", [3, 2])

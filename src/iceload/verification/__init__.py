@@ -1,0 +1,1 @@
+"""Verification cases with analytic answers, shared by the tests and ``iceload verify``."""

@@ -1,0 +1,91 @@
+"""Vibrating and breaking beams: the oscillating plate of Gray, Monaghan & Swift (2001), the
+cantilever of the study's ice, three-point bending of elastic-brittle ice."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .common import Check, base_case, lattice, make_solver, period_from_crossings
+
+KL = 1.875104069
+
+
+def cantilever_mode(x, length):
+    """First cantilever mode shape, 1 at the free end (x from the clamp)."""
+    k = KL / length
+    M = math.sin(KL) + math.sinh(KL)
+    N = math.cos(KL) + math.cosh(KL)
+    Q = 2.0 * (math.cos(KL) * math.sinh(KL) - math.sin(KL) * math.cosh(KL))
+    return (M * (np.cos(k * x) - np.cosh(k * x)) - N * (np.sin(k * x) - np.sinh(k * x))) / Q
+
+
+def _clamped_beam(n_len, n_clamp, n_depth, n_width, dx, dim):
+    """Beam along x from x = 0 (free length n_len dx) clamped over x < 0 (n_clamp layers)."""
+    nz = 1 if dim == 2 else n_width
+    pos = lattice((n_len + n_clamp, n_depth, nz), dx, (-n_clamp * dx, -0.5 * n_depth * dx,
+                                                        0.0 if dim == 2 else -0.5 * nz * dx))
+    # keep it far from the column (the 2D wall is at x = -D/2 = -0.005)
+    pos[:, 0] -= (n_len + 5) * dx + 1.0
+    x_from_clamp = pos[:, 0] - pos[:, 0].min() - n_clamp * dx
+    clamp = (x_from_clamp < 0.0).astype(np.uint8)
+    return pos, clamp, x_from_clamp
+
+
+def oscillating_plate(method="symmetric", dx=0.002, periods=1.5, vf=0.001):
+    """Gray et al. (2001): L = 0.2 m, H = 0.02 m, rho = 1000, E = 2 MPa, nu = 0.3975, plane
+    strain, clamped over L/4; T = 2 pi / omega, omega^2 = E H^2 k^4 / (12 rho (1 - nu^2))."""
+    L, H, rho, E, nu = 0.2, 0.02, 1000.0, 2.0e6, 0.3975
+    case = base_case(method, {"case.dimension": 2, "ice.spacing": dx,
+                              "ice.material.density": rho, "ice.material.youngs_modulus": E,
+                              "ice.material.poisson_ratio": nu, "ice.material.tangent_modulus": 0.0,
+                              "ice.drift_velocity": [0.0, 0.0, 0.0], "structure.diameter": 0.01})
+    n_len, n_depth = int(round(L / dx)), int(round(H / dx))
+    pos, clamp, xc = _clamped_beam(n_len, max(3, n_len // 4), n_depth, 1, dx, 2)
+    K = E / (3.0 * (1.0 - 2.0 * nu))
+    c0 = math.sqrt(K / rho)
+    vel = np.zeros_like(pos)
+    vel[:, 1] = np.where(clamp == 0, vf * c0 * cantilever_mode(np.maximum(xc, 0.0), L), 0.0)
+    model, state, control, solver, dt = make_solver(case, pos, clamp, vel)
+    k = KL / L
+    omega = math.sqrt(E * H ** 2 * k ** 4 / (12.0 * rho * (1.0 - nu ** 2)))
+    T = 2.0 * math.pi / omega
+    tip = np.argsort(-xc)[:n_depth]
+    t, y = _record(solver, state, control, dt, periods * T, tip, 1)
+    failed = float(state.failed.mean())
+    return Check("oscillating plate (2D)", method, "period (s)", period_from_crossings(t, y), T,
+                 0.03, f"dx = {dx} m, {model.num_particles} particles, tip amplitude "
+                       f"{(y.max() - y.min()) / 2 * 1e3:.2f} mm, failed {failed:.0%}",
+                 {"time": t, "tip_y": y})
+
+
+def ice_cantilever(method="symmetric", dx=0.025, periods=1.5, vf=2e-4):
+    """The study's ice, L = 1 m, square 0.1 m section, 3D: f1 = 1.875^2 / (2 pi)
+    sqrt(E I / (rho A L^4)) = 38.07 Hz."""
+    L, d = 1.0, 0.1
+    case = base_case(method, {"ice.spacing": dx, "ice.drift_velocity": [0.0, 0.0, 0.0],
+                              "structure.diameter": 0.01})
+    n_len, n_d = int(round(L / dx)), int(round(d / dx))
+    pos, clamp, xc = _clamped_beam(n_len, max(3, n_len // 8), n_d, n_d, dx, 3)
+    E, rho = 5.0e9, 900.0
+    c = math.sqrt(E / rho)
+    vel = np.zeros_like(pos)
+    vel[:, 1] = np.where(clamp == 0, vf * c * cantilever_mode(np.maximum(xc, 0.0), L), 0.0)
+    model, state, control, solver, dt = make_solver(case, pos, clamp, vel)
+    I = d ** 4 / 12.0
+    f1 = KL ** 2 / (2.0 * math.pi) * math.sqrt(E * I / (rho * d * d * L ** 4))
+    tip = np.argsort(-xc)[:n_d * n_d]
+    t, y = _record(solver, state, control, dt, periods / f1, tip, 1)
+    T = period_from_crossings(t, y)
+    return Check("ice cantilever (3D)", method, "first frequency (Hz)", 1.0 / T, f1, 0.05,
+                 f"dx = {dx} m ({n_d} particles through the depth), {model.num_particles} "
+                 "particles", {"time": t, "tip_y": y})
+
+
+def _record(solver, state, control, dt, t_end, idx, comp):
+    t, y = [], []
+    while state.t < t_end:
+        solver.step(state, control, dt)
+        t.append(state.t)
+        y.append(state.position[idx, comp].mean())
+    return np.array(t), np.array(y) - y[0]
