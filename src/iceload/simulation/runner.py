@@ -70,7 +70,7 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
     wall0 = time.perf_counter()
 
     model, state, control, structure = build(case)
-    formulation = make_formulation(case.method.name, model)
+    formulation = make_formulation(case.method.name, model, case.method)
     solver = SPHSolver(model, formulation, case.method.neighbor_skin, structure)
     cfl = case.time.cfl
     dt_stable = solver.stable_dt(state, cfl, max_speed(state.velocity))

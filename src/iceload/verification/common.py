@@ -39,7 +39,7 @@ class Check:
 
 def make_solver(case, position, boundary=None, velocity=None):
     model, state, control, structure = build(case, position, boundary, velocity)
-    form = make_formulation(case.method.name, model)
+    form = make_formulation(case.method.name, model, case.method)
     solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
     dt = solver.stable_dt(state, case.time.cfl, float(np.abs(state.velocity).max()) + 1e-3)
     solver.initialize(state, control, dt)

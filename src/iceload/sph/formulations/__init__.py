@@ -27,5 +27,14 @@ def formulation_class(name):
     return getattr(import_module(module), cls)
 
 
-def make_formulation(name, model):
-    return formulation_class(name)(model)
+def make_formulation(name, model, method=None):
+    """The formulation ``name`` for ``model``; ``method`` (the case's MethodSection) supplies
+    the formulation's own keys (method.mls_ql, method.stabilization)."""
+    key = getattr(name, "value", name)
+    options = {}
+    if method is not None:
+        if key == "mls":
+            options = {"ql": method.mls_ql, "stabilization": method.stabilization}
+        elif key == "total_lagrangian":
+            options = {"stabilization": method.stabilization}
+    return formulation_class(key)(model, **options)

@@ -1,0 +1,325 @@
+"""Loop drivers of the MLS-based SPH (LS-DYNA FORM 12), gather form, one thread per particle.
+
+Every driver owns its ``prange`` over particles i and writes only particle i's entries; the
+physics comes from sph.physics.mls (shape functions), sph.physics.viscosity (Monaghan) and
+constitutive.ice (the shared stress update). ``skip`` marks particles out of every sum
+(failed in the ``remove`` mode, snapshot at the start of the step so that all passes see the
+same neighbourhoods). Order per step (formulations/mls.py):
+
+1. ``mls_deformation_pass``: moment matrix M_i, M_i^{-1} (stored), velocity gradient L_i, stress
+   update, failure, stress and plastic work; weights use start-of-step volumes ``vol0``;
+2. ``mls_density_pass``: rho_i <- rho_i exp(-tr(L_i) dt), V_i = m_i / rho_i;
+3. ``mls_stabilization_pass``: zero-energy-mode stabilisation (pair part and tensor T_i),
+   Monaghan viscosity, Q_i = V_i sigma_i - T_i / 2, dissipation -> visc_power;
+4. ``mls_force_pass``: adjoint force f_i = -sum_k Q_k grad psi_i(x_k) plus the pair forces of
+   pass 3, a_i = f_i / m_i.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit, prange
+
+from ..constitutive.ice import update_ice_stress
+from ..model.materials import MAT_C, MAT_EP, MAT_YIELD
+from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
+from .physics.mls import mls_inverse, shape_gradient, stabilization_eta
+from .physics.viscosity import monaghan_pi
+
+
+@njit(cache=True, inline="always")
+def _contract(s, L):
+    acc = 0.0
+    for a in range(3):
+        for b in range(3):
+            acc += s[a, b] * L[a, b]
+    return acc
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip, ql,
+                         sigma, eps_p, failed, mat, mode, dt,
+                         Minv_out, status_out, L_out, e_int, e_plastic, newly_failed):
+    """Per particle i: moment matrix, its (regularised) inverse, velocity gradient, stress.
+
+    With y_j = x_j - x_i, w_ij = V_j W(|y_j|, h) (V_j = vol0_j, start of step) and the self
+    term w_ii = V_i W(0):
+        m0 = sum w, m1 = sum w y, M2 = sum w y y^T  ->  M_i^{-1} (physics/mls.mls_inverse),
+        L_i = sum_j (v_j - v_i) (x) grad psi_j(x_i),  grad psi_j(x_i) = S^{-1}(y_j - ybar) w_ij,
+    accumulated in one neighbour sweep as L_i = [sum w u y^T - (sum w u) ybar^T] S^{-1},
+    u_j = v_j - v_i (the self term has u = 0). Then sigma_i from update_ice_stress; the stress
+    work 0.5 dt V_i (sigma^n + sigma^{n+1}) : L_i -> e_int and the plastic work -> e_plastic
+    (as in the symmetric formulation). The density is advanced afterwards (mls_density_pass).
+    """
+    n = x.shape[0]
+    inv_h = 1.0 / h
+    cw = value_factor(h, kind, dim)
+    w0 = cw * shape_w(0.0, kind)
+    rs2 = (support_factor(kind) * h) ** 2
+    for i in prange(n):
+        m0 = vol0[i] * w0
+        m1x = m1y = m1z = 0.0
+        q00 = q01 = q02 = q11 = q12 = q22 = 0.0
+        su0 = su1 = su2 = 0.0
+        t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
+        if not skip[i]:
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            for p in range(offsets[i], offsets[i + 1]):
+                j = indices[p]
+                y0 = x[j, 0] - xi0
+                y1 = x[j, 1] - xi1
+                y2 = x[j, 2] - xi2
+                r2 = y0 * y0 + y1 * y1 + y2 * y2
+                if r2 >= rs2 or skip[j]:
+                    continue
+                w = vol0[j] * cw * shape_w(math.sqrt(r2) * inv_h, kind)
+                u0 = w * (v[j, 0] - vi0)
+                u1 = w * (v[j, 1] - vi1)
+                u2 = w * (v[j, 2] - vi2)
+                m0 += w
+                wy0 = w * y0
+                wy1 = w * y1
+                wy2 = w * y2
+                m1x += wy0
+                m1y += wy1
+                m1z += wy2
+                q00 += wy0 * y0
+                q01 += wy0 * y1
+                q02 += wy0 * y2
+                q11 += wy1 * y1
+                q12 += wy1 * y2
+                q22 += wy2 * y2
+                su0 += u0
+                su1 += u1
+                su2 += u2
+                t00 += u0 * y0
+                t01 += u0 * y1
+                t02 += u0 * y2
+                t10 += u1 * y0
+                t11 += u1 * y1
+                t12 += u1 * y2
+                t20 += u2 * y0
+                t21 += u2 * y1
+                t22 += u2 * y2
+        Mi = Minv_out[i]
+        status_out[i] = mls_inverse(m0, m1x, m1y, m1z, q00, q01, q02, q11, q12, q22, dim, ql,
+                                    Mi)
+        # A = sum w u (y - ybar)^T, ybar = m1 / m0; L = A S^{-1} (S^{-1} = Mi[1:, 1:])
+        yb0 = m1x / m0
+        yb1 = m1y / m0
+        yb2 = m1z / m0
+        a00 = t00 - su0 * yb0
+        a01 = t01 - su0 * yb1
+        a02 = t02 - su0 * yb2
+        a10 = t10 - su1 * yb0
+        a11 = t11 - su1 * yb1
+        a12 = t12 - su1 * yb2
+        a20 = t20 - su2 * yb0
+        a21 = t21 - su2 * yb1
+        a22 = t22 - su2 * yb2
+        L = L_out[i]
+        for b in range(3):
+            c0 = Mi[1, b + 1]
+            c1 = Mi[2, b + 1]
+            c2 = Mi[3, b + 1]
+            L[0, b] = a00 * c0 + a01 * c1 + a02 * c2
+            L[1, b] = a10 * c0 + a11 * c1 + a12 * c2
+            L[2, b] = a20 * c0 + a21 * c1 + a22 * c2
+        s = sigma[i]
+        vol = vol0[i]
+        work0 = _contract(s, L)
+        y0p = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
+        deps, trd, newly = update_ice_stress(s, L, dt, eps_p[i], failed[i] != 0, mat, mode)
+        e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
+        if deps > 0.0:
+            eps_p[i] += deps
+            e_plastic[i] += vol * (y0p + 0.5 * mat[MAT_EP] * deps) * deps
+        if newly:
+            failed[i] = 1
+            newly_failed[i] = 1
+
+
+@njit(cache=True, parallel=True)
+def mls_density_pass(L, mass, rho, dt, vol):
+    """rho_i <- rho_i exp(-tr(L_i) dt) (continuity), V_i = m_i / rho_i, after the gather pass
+    so that every particle of mls_deformation_pass read start-of-step volumes."""
+    for i in prange(rho.shape[0]):
+        rho[i] *= math.exp(-(L[i, 0, 0] + L[i, 1, 1] + L[i, 2, 2]) * dt)
+        vol[i] = mass[i] / rho[i]
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets, indices,
+                           skip, mat, alpha, beta, stab_coef, Q_out, f_out, visc_power):
+    """Per particle i: pair forces of the stabilisation and of the viscosity, the tensor
+    Q_i = V_i sigma_i - T_i / 2 that the adjoint force contracts with grad psi, dissipation.
+
+    Stabilisation (incremental / rate form, ISTAB = 0), x_ij = x_j - x_i:
+        delta_ij = (v_j - v_i) - 0.5 (L_i + L_j) x_ij       (antisymmetric: delta_ji = -delta_ij)
+        eta_ij = stab_coef V_i V_j W_ij / (|x_ij|^2 + 0.01 h^2)   (physics/mls.stabilization_eta)
+    is the velocity that the linear field of the pair does not explain (zero for every linear
+    velocity field, rigid rotations included). The force is the gradient of the dissipation
+    function Phi = 1/4 sum_i sum_j eta_ij |delta_ij|^2, f_m = -dPhi/dv_m (L depends on v):
+        f_m = sum_j eta_mj delta_mj + 1/2 sum_k T_k grad psi_m(x_k),
+        T_k = sum_j eta_kj delta_kj (x) x_kj,
+    the second sum being carried by the adjoint force pass through Q_k = V_k sigma_k - T_k/2.
+    Its power is exactly -2 Phi = -sum_i visc_i with visc_i = 1/2 sum_j eta_ij |delta_ij|^2 >= 0;
+    it conserves linear momentum (antisymmetry and sum_m grad psi_m = 0) and angular momentum
+    (Phi is invariant under v -> v + a + Omega x for exactly linear-consistent L).
+
+    Monaghan viscosity as in the symmetric formulation, with e_ij = grad_i W_ij:
+        f_i -= m_i sum_j m_j Pi_ij e_ij,   visc_i += 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0.
+    f_out holds forces (N); mls_force_pass adds the stress force and divides by m_i.
+    """
+    n = x.shape[0]
+    c0 = mat[MAT_C]
+    inv_h = 1.0 / h
+    cg = gradient_factor(h, kind, dim)
+    cw = value_factor(h, kind, dim)
+    rs2 = (support_factor(kind) * h) ** 2
+    for i in prange(n):
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
+        p_stab = 0.0
+        p_visc = 0.0
+        if not skip[i]:
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            rhoi = rho[i]
+            voli = vol[i]
+            Li = L[i]
+            for p in range(offsets[i], offsets[i + 1]):
+                j = indices[p]
+                d0 = x[j, 0] - xi0
+                d1 = x[j, 1] - xi1
+                d2 = x[j, 2] - xi2
+                r2 = d0 * d0 + d1 * d1 + d2 * d2
+                if r2 >= rs2 or skip[j]:
+                    continue
+                r = math.sqrt(r2)
+                q = r * inv_h
+                u0 = v[j, 0] - vi0
+                u1 = v[j, 1] - vi1
+                u2 = v[j, 2] - vi2
+                if stab_coef > 0.0:
+                    eta = stabilization_eta(stab_coef, voli, vol[j], cw * shape_w(q, kind), r2, h)
+                    Lj = L[j]
+                    e0 = u0 - 0.5 * ((Li[0, 0] + Lj[0, 0]) * d0 + (Li[0, 1] + Lj[0, 1]) * d1
+                                     + (Li[0, 2] + Lj[0, 2]) * d2)
+                    e1 = u1 - 0.5 * ((Li[1, 0] + Lj[1, 0]) * d0 + (Li[1, 1] + Lj[1, 1]) * d1
+                                     + (Li[1, 2] + Lj[1, 2]) * d2)
+                    e2 = u2 - 0.5 * ((Li[2, 0] + Lj[2, 0]) * d0 + (Li[2, 1] + Lj[2, 1]) * d1
+                                     + (Li[2, 2] + Lj[2, 2]) * d2)
+                    g0 = eta * e0
+                    g1 = eta * e1
+                    g2 = eta * e2
+                    f0 += g0
+                    f1 += g1
+                    f2 += g2
+                    t00 += g0 * d0
+                    t01 += g0 * d1
+                    t02 += g0 * d2
+                    t10 += g1 * d0
+                    t11 += g1 * d1
+                    t12 += g1 * d2
+                    t20 += g2 * d0
+                    t21 += g2 * d1
+                    t22 += g2 * d2
+                    p_stab += g0 * e0 + g1 * e1 + g2 * e2
+                if r2 > 0.0:
+                    # Monaghan: x_i - x_j = -d, v_i - v_j = -u, grad_i W = fw (x_i - x_j)
+                    vdx = u0 * d0 + u1 * d1 + u2 * d2
+                    pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                    if pi_ij != 0.0:
+                        fw = cg * shape_dw(q, kind) / r
+                        mpi = mass[j] * pi_ij * fw
+                        f0 += mass[i] * mpi * d0
+                        f1 += mass[i] * mpi * d1
+                        f2 += mass[i] * mpi * d2
+                        p_visc += mpi * vdx
+            s = sigma[i]
+            Q = Q_out[i]
+            Q[0, 0] = voli * s[0, 0] - 0.5 * t00
+            Q[0, 1] = voli * s[0, 1] - 0.5 * t01
+            Q[0, 2] = voli * s[0, 2] - 0.5 * t02
+            Q[1, 0] = voli * s[1, 0] - 0.5 * t10
+            Q[1, 1] = voli * s[1, 1] - 0.5 * t11
+            Q[1, 2] = voli * s[1, 2] - 0.5 * t12
+            Q[2, 0] = voli * s[2, 0] - 0.5 * t20
+            Q[2, 1] = voli * s[2, 1] - 0.5 * t21
+            Q[2, 2] = voli * s[2, 2] - 0.5 * t22
+        else:
+            for a in range(3):
+                for b in range(3):
+                    Q_out[i, a, b] = 0.0
+        f_out[i, 0] = f0
+        f_out[i, 1] = f1
+        f_out[i, 2] = f2
+        visc_power[i] = 0.5 * p_stab + 0.5 * mass[i] * p_visc
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, indices, skip, acc):
+    """Adjoint (Galerkin) internal force, gather form, plus the pair forces already in acc:
+
+        f_i = -sum_{k in N(i) + {i}} Q_k grad psi_i(x_k),   Q_k = V_k sigma_k - T_k / 2,
+        grad psi_i(x_k) = rows 1..3 of M_k^{-1} p(x_i - x_k) w_ki,  w_ki = V_i W(|x_i - x_k|)
+
+    (V_i = vol0_i, the weight particle i had in M_k; k = i is the self term, y = 0). Because
+    sum_i grad psi_i(x_k) = 0 (every k) the forces sum to zero; because sum_i x_i (x) grad
+    psi_i(x_k) = I, sum_i f_i (x) x_i = -sum_k Q_k, whose antisymmetric part vanishes (sigma
+    symmetric, and the stabilisation part cancels its pair part): no torque. Power:
+    sum_i f_i . v_i = -sum_k V_k sigma_k : L_k - sum visc. a_i = f_i / m_i.
+    """
+    n = x.shape[0]
+    inv_h = 1.0 / h
+    cw = value_factor(h, kind, dim)
+    w0 = shape_w(0.0, kind)
+    rs2 = (support_factor(kind) * h) ** 2
+    for i in prange(n):
+        if skip[i]:
+            acc[i, 0] = 0.0
+            acc[i, 1] = 0.0
+            acc[i, 2] = 0.0
+            continue
+        f0 = acc[i, 0]
+        f1 = acc[i, 1]
+        f2 = acc[i, 2]
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        wi = vol0[i] * cw
+        g0, g1, g2 = shape_gradient(Minv[i], 0.0, 0.0, 0.0, wi * w0)
+        Qi = Q[i]
+        f0 -= Qi[0, 0] * g0 + Qi[0, 1] * g1 + Qi[0, 2] * g2
+        f1 -= Qi[1, 0] * g0 + Qi[1, 1] * g1 + Qi[1, 2] * g2
+        f2 -= Qi[2, 0] * g0 + Qi[2, 1] * g1 + Qi[2, 2] * g2
+        for p in range(offsets[i], offsets[i + 1]):
+            k = indices[p]
+            y0 = xi0 - x[k, 0]
+            y1 = xi1 - x[k, 1]
+            y2 = xi2 - x[k, 2]
+            r2 = y0 * y0 + y1 * y1 + y2 * y2
+            if r2 >= rs2 or skip[k]:
+                continue
+            w = wi * shape_w(math.sqrt(r2) * inv_h, kind)
+            g0, g1, g2 = shape_gradient(Minv[k], y0, y1, y2, w)
+            Qk = Q[k]
+            f0 -= Qk[0, 0] * g0 + Qk[0, 1] * g1 + Qk[0, 2] * g2
+            f1 -= Qk[1, 0] * g0 + Qk[1, 1] * g1 + Qk[1, 2] * g2
+            f2 -= Qk[2, 0] * g0 + Qk[2, 1] * g1 + Qk[2, 2] * g2
+        inv_m = 1.0 / mass[i]
+        acc[i, 0] = f0 * inv_m
+        acc[i, 1] = f1 * inv_m
+        acc[i, 2] = f2 * inv_m
