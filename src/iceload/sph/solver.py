@@ -55,7 +55,8 @@ class SPHSolver:
     def step(self, state, control, dt):
         self._kick(state, control, 0.5 * dt, True)
         drift(state.position, state.velocity, dt)
-        self.nlist = self.search.update(state.position, self.nlist)
+        if getattr(self.formulation, "uses_current_neighbors", True):
+            self.nlist = self.search.update(state.position, self.nlist)
         self.formulation.internal_acceleration(state, self.nlist, dt)
         self.viscous_dissipation += dt * state.visc_power.sum()
         self._contact(state, dt)

@@ -26,14 +26,18 @@ class SymmetricRenormalized:
 
     def __init__(self, model):
         self.model = model
-        self._no_skip = np.zeros(model.num_particles, dtype=np.uint8)
+        self._skip = np.zeros(model.num_particles, dtype=np.uint8)
 
     def allocate(self, state) -> None:
         """No fields beyond the common State."""
 
     def skip_mask(self, state) -> np.ndarray:
-        """Particles that left the SPH sums (failed, in the 'remove' mode)."""
-        return state.failed if self.model.failed_mode == REMOVE else self._no_skip
+        """Particles that left the SPH sums (failed, in the 'remove' mode): a snapshot taken at
+        the start of the step, so that a particle failing during the pass leaves the sums
+        from the next step whatever the thread order."""
+        if self.model.failed_mode == REMOVE:
+            self._skip[:] = state.failed
+        return self._skip
 
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
         return cfl * self.model.dt_length / (self.model.material.sound_speed + vmax)

@@ -1,0 +1,153 @@
+"""Total Lagrangian renormalized SPH (LS-DYNA FORM 8) for elastic-plastic ice.
+
+After Vignjevic, Reveles & Campbell (2006), Ganzenmueller (2015) and LAMMPS TLSPH
+(formulations.md sections 1.4 and 3.3). The kernel lives in the reference configuration
+X = model.position0: the bonds (pairs with |X_i - X_j| < support) are found once, here, with
+VerletSearch(support, 0) on X, and W0_ij, g_ij = grad_X W0_ij never change; h = model.h.
+The solver's current-configuration Verlet list (``nlist``) is ignored.
+
+Passes in order, every step (sph/tl_loops.py, one skip snapshot for both):
+
+1. ``deformation`` (tl_deformation_pass): correction C_i = M_i^{-T},
+   M_i = sum_j V0_j (X_j - X_i) (x) g_ij (V0 = m / rho0; exact for linear fields, the same
+   convention as physics/gradient.py, 2D = plane strain: x-y block only);
+   F_i = I + sum_j V0_j (u_j - u_i) (x) C_i g_ij (u = x - X), dF_i the same with v,
+   J_i = det F_i, L_i = dF_i F_i^{-1}, rho_i = rho0 / J_i, V_i = m_i / rho_i;
+   Cauchy sigma_i from constitutive/ice.update_ice_stress(L_i) (Jaumann rate, so a rigid
+   rotation rotates sigma and creates none); P_i = J_i sigma_i F_i^{-T}; Q_i = P_i C_i.
+2. ``force`` (tl_force_pass): m_i a_i = sum_j V0_i V0_j (Q_i + Q_j) g_ij, the adjoint of dF
+   (internal power sum_i V0_i P_i : dF_i = sum_i V_i sigma_i : L_i, so the stress work booked
+   in stress_work is exactly the work of these forces; antisymmetric, so linear momentum is
+   conserved; a rigid spin w = Omega x gives dF_i = Omega F_i (non-degenerate C_i) and
+   P_i : Omega F_i = J sigma_i : Omega = 0, so no net torque either), plus the
+   hourglass penalty and Monaghan viscosity described in tl_force_pass.
+
+Sign conventions: sigma tension positive; g_ij = W'(r0) (X_i - X_j)/r0 (gradient with
+respect to X_i, W' <= 0); a uniform tension pulls a free surface inwards.
+
+Hourglass control (zero-energy modes of the particle integration): for each bond
+eps_ij = 1/2 (F_i + F_j)(X_j - X_i) - (x_j - x_i) and the force on i is -kappa_ij eps_ij,
+kappa_ij = stabilization * E * V0_i V0_j W0_ij / r0^2, E = 9KG/(3K+G) (N/m). It vanishes for
+any linear map (rigid motion included). It is a penalty, not derived from a potential (F
+depends on x), so its power is not sign-definite; it is booked, with sign and with the
+leapfrog's trapezoidal time-centring (tl_force_pass), in state.visc_power (the protocol's
+"viscosity and stabilisation" power) so that the solver's viscous_dissipation and the energy
+account close; the cumulative hourglass work per particle is
+state.extra["hourglass_work"] (J) for diagnostics. The vector (non-central) form does not
+conserve angular momentum exactly (the PK1 and viscosity forces do).
+
+Monaghan viscosity: current configuration (v_ij, x_ij, current densities rho0/J), reference
+kernel derivative W'(r0) along the current pair direction (central, dissipative,
+visc_power >= 0), model.viscosity_alpha / viscosity_beta. The Gray artificial stress is not
+used (a fixed reference kernel has no tensile instability).
+
+Failure and bonds (``skip``: out of every sum, bonds cut, neighbours recompute C without it):
+
+- ``remove``: a failed particle (no stress) leaves every sum from the step after it failed;
+- ``zero_stress`` / ``pressure_only``: it keeps its bonds (it stays in its neighbours' F and C
+  and feels the pair force of their stresses), carries no (resp. only compressive) stress,
+  and its bonds carry no hourglass force;
+- ``keep``: flagged only (stress and hourglass as before);
+- in every mode a particle is *invalid* when its J leaves (0.1, 10) or it has no active bond
+  left: it is flagged failed (newly_failed too), gets zero stress and leaves every sum from
+  the next step on (state.extra["tl_cut"] = 1; LAMMPS TLSPH deletes such particles).
+
+Within a step both passes use the skip snapshot taken at its start (a particle failing during
+the step still closes the step's bonds consistently).
+
+Stable step: dt = cfl * dt_length / (c + vmax), as the symmetric formulation.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ...constitutive.failure import REMOVE
+from ...neighbors.verlet import VerletSearch
+from ..physics.total_lagrangian import youngs_modulus
+from ..tl_loops import tl_deformation_pass, tl_force_pass
+
+J_MIN = 0.1
+J_MAX = 10.0
+
+
+class TotalLagrangian:
+    name = "total_lagrangian"
+    uses_current_neighbors = False   # reference bonds only: the solver skips its Verlet list
+    passes = ("deformation", "force")
+    fields = ("position", "velocity", "density", "stress", "plastic_strain", "failed",
+              "correction", "corrected_stress", "velocity_gradient", "volume", "acceleration",
+              "extra.deformation_gradient", "extra.deformation_rate", "extra.tl_cut",
+              "extra.hourglass_work")
+
+    def __init__(self, model, stabilization: float = 0.1):
+        if stabilization < 0.0:
+            raise ValueError("stabilization must be >= 0")
+        self.model = model
+        self.stabilization = float(stabilization)
+        self.reference = np.ascontiguousarray(model.position0, dtype=np.float64)
+        self.bonds = VerletSearch(model.support, 0.0).allocate(self.reference)
+        self.youngs_modulus = youngs_modulus(model.material.bulk_modulus,
+                                             model.material.shear_modulus)
+        n = model.num_particles
+        self._skip = np.zeros(n, dtype=np.uint8)
+        self._hg_power = np.zeros(n)
+
+    def allocate(self, state) -> None:
+        """state.extra: deformation_gradient F (N,3,3), deformation_rate dF (N,3,3),
+        tl_cut (N,) uint8 (bonds cut: invalid particles), hourglass_work (N,) J (cumulative
+        work against the hourglass force). Idempotent (also called by
+        internal_acceleration)."""
+        n = self.model.num_particles
+        ex = state.extra
+        if "deformation_gradient" not in ex:
+            ex["deformation_gradient"] = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        if "deformation_rate" not in ex:
+            ex["deformation_rate"] = np.zeros((n, 3, 3))
+        if "tl_cut" not in ex:
+            ex["tl_cut"] = np.zeros(n, dtype=np.uint8)
+        if "hourglass_work" not in ex:
+            ex["hourglass_work"] = np.zeros(n)
+
+    def skip_mask(self, state) -> np.ndarray:
+        """Particles out of the sums (a snapshot, not aliased to state arrays): cut ones, and
+        failed ones in the 'remove' mode."""
+        cut = state.extra.get("tl_cut")
+        if cut is None:
+            self._skip[:] = 0
+        else:
+            self._skip[:] = cut
+        if self.model.failed_mode == REMOVE:
+            np.bitwise_or(self._skip, state.failed, out=self._skip)
+        return self._skip
+
+    def stable_dt(self, state, cfl: float, vmax: float) -> float:
+        return cfl * self.model.dt_length / (self.model.material.sound_speed + vmax)
+
+    @property
+    def num_bonds(self) -> int:
+        return self.bonds.num_pairs
+
+    def internal_acceleration(self, state, nlist, dt: float) -> None:
+        """Advance F, stress, density and failure over dt and fill the internal acceleration
+        (``nlist`` is ignored: the reference bonds are used)."""
+        m = self.model
+        self.allocate(state)
+        ex = state.extra
+        skip = self.skip_mask(state)
+        b = self.bonds
+        tl_deformation_pass(self.reference, state.position, state.velocity, m.mass,
+                            m.density0, m.h, m.kernel, m.dim, b.offsets, b.indices, skip,
+                            state.stress, state.plastic_strain, state.failed,
+                            m.material_table, m.failed_mode, dt, J_MIN, J_MAX,
+                            state.correction, ex["deformation_gradient"],
+                            ex["deformation_rate"], state.velocity_gradient,
+                            state.corrected_stress, state.density, state.volume,
+                            ex["tl_cut"], state.stress_work, state.plastic_work,
+                            state.newly_failed)
+        tl_force_pass(self.reference, state.position, state.velocity, m.mass, m.density0,
+                      state.density, m.h, m.kernel, m.dim, b.offsets, b.indices, skip,
+                      ex["tl_cut"], state.failed, m.failed_mode, state.corrected_stress,
+                      ex["deformation_gradient"], ex["deformation_rate"], m.material_table,
+                      m.viscosity_alpha, m.viscosity_beta, self.stabilization,
+                      self.youngs_modulus, dt, state.acceleration, state.visc_power, self._hg_power,
+                      ex["hourglass_work"])
