@@ -89,3 +89,51 @@ def _record(solver, state, control, dt, t_end, idx, comp):
         t.append(state.t)
         y.append(state.position[idx, comp].mean())
     return np.array(t), np.array(y) - y[0]
+
+
+def three_point_bending(method="symmetric", dx=0.0125, speed=0.02, t_end=0.045, out_dir=None):
+    """Elastic-brittle ice beam (no plasticity, failure at 4 MPa principal stress) on two
+    rigid rollers 0.6 m apart, pushed down at mid-span by a prescribed-velocity patch: the
+    peak support reaction against F = 2 sigma_f b d^2 / (3 S) (b = d = 0.1 m)."""
+    import tempfile
+    from pathlib import Path
+
+    import trimesh
+
+    S, b, d, over, sigma_f = 0.6, 0.1, 0.1, 0.05, 4.0e6
+    r_roll = 0.02
+    rollers = []
+    for xs in (-0.5 * S, 0.5 * S):
+        c = trimesh.creation.cylinder(radius=r_roll, height=0.4, sections=64)
+        c.apply_transform(trimesh.transformations.rotation_matrix(0.5 * math.pi, [1, 0, 0]))
+        c.apply_translation([xs, 0.0, -r_roll])
+        rollers.append(c)
+    mesh = trimesh.util.concatenate(rollers)
+    folder = Path(out_dir or tempfile.mkdtemp(prefix="iceload-3pb-"))
+    path = folder / "rollers.stl"
+    mesh.export(path)
+    case = base_case(method, {"ice.spacing": dx, "structure.shape": "mesh",
+                              "structure.mesh.file": str(path),
+                              "ice.failure.max_principal_stress": sigma_f,
+                              "ice.drift_velocity": [0.0, 0.0, -speed],
+                              "method.failed_particles": "zero_stress"})
+    L = S + 2 * over
+    n = (int(round(L / dx)), int(round(b / dx)), int(round(d / dx)))
+    pos = lattice(n, dx, (-0.5 * L, -0.5 * b, 0.0))
+    pos[:, 2] += 1e-4                    # bottom contact spheres just clear of the rollers
+    top = pos[:, 2] > pos[:, 2].max() - 0.5 * dx
+    mid = np.abs(pos[:, 0]) < 1.5 * dx
+    load = (top & mid).astype(np.uint8)
+    model, state, control, solver, dt = make_solver(case, pos, load, np.zeros_like(pos))
+    t, fz = [], []
+    structure = solver.structure
+    while state.t < t_end:
+        solver.step(state, control, dt)
+        t.append(state.t)
+        fz.append(-structure.reaction(state)[2])
+    t, fz = np.array(t), np.array(fz)
+    expected = 2.0 * sigma_f * b * d * d / (3.0 * S)
+    return Check("three-point bending (3D)", method, "failure load (N)", float(fz.max()), expected,
+                 0.15, f"dx = {dx} m ({n[2]} particles through the depth), elastic-brittle, "
+                       f"push {speed} m/s; failed {state.failed.mean():.1%}",
+                 {"time": t, "support_force": fz})
