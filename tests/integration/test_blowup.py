@@ -39,3 +39,26 @@ def test_blowup_exit_status(tmp_path, poisoned_step, capsys):
     rc = main(["run", "--quiet", "--out", str(tmp_path / "c"), "--set", "time.end=0.01"])
     assert rc == 3
     assert "blew up" in capsys.readouterr().err
+
+
+def test_sigterm_keeps_outputs(tmp_path):
+    """A batch system ending the job (SIGTERM): the run stops, writes its summary with the
+    status, and keeps the rows written so far."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    out = tmp_path / "term"
+    proc = subprocess.Popen([sys.executable, "-m", "iceload.cli", "run", "--quiet", "--out",
+                             str(out), "--set", "time.end=5.0"], stderr=subprocess.PIPE, text=True)
+    loads = out / "loads.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline and (not loads.exists() or len(loads.read_text().splitlines()) < 4):
+        time.sleep(0.5)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=300)
+    assert proc.returncode == 1
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "terminated"
+    rows = np.genfromtxt(loads, delimiter=",", skip_header=1, ndmin=2)
+    assert rows.shape[0] >= 3 and np.isfinite(rows).all()

@@ -62,7 +62,29 @@ def _set_threads(threads):
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
 
 
+class _Terminated(Exception):
+    """SIGTERM during a run (a batch system ending the job): finish the outputs and stop."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
 def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) -> RunResult:
+    import signal
+    import threading
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    else:
+        previous = None
+    try:
+        return _run_case(case, out_dir, progress, threads)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) -> RunResult:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     (out / "case.toml").write_text(case_to_toml(case))
@@ -153,6 +175,8 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) ->
         status, message = "blown_up", str(exc)
     except KeyboardInterrupt:
         status, message = "interrupted", f"interrupted by the user at t = {state.t:.6g} s"
+    except _Terminated:
+        status, message = "terminated", f"terminated (SIGTERM) at t = {state.t:.6g} s"
     finally:
         if bar is not None:
             bar.n = min(state.t, t_end)
