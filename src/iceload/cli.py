@@ -30,7 +30,7 @@ def _parser() -> argparse.ArgumentParser:
     ver.add_argument("--methods", nargs="+", default=None,
                      help="formulations (default: all available)")
     ver.add_argument("--cases", nargs="+", default=None,
-                     help="patch conservation bar plate cantilever (default: all)")
+                     help="patch conservation bar plate cantilever bending (default: all)")
     ver.add_argument("--threads", type=int, default=None)
     sub.add_parser("cases", help="list the built-in cases")
     sub.add_parser("info", help="version, numba, threads, cache location")

@@ -32,5 +32,5 @@ def test_oscillating_plate_period(method):
 @pytest.mark.slow
 @pytest.mark.parametrize("method", available_methods())
 def test_ice_cantilever_frequency(method):
-    check = ice_cantilever(method, dx=0.0125, periods=2.2)
+    check = ice_cantilever(method, dx=0.01, periods=2.2)
     assert check.passed, (check.computed, check.expected, check.note)

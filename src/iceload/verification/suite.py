@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .beams import ice_cantilever, oscillating_plate
+from .beams import ice_cantilever, oscillating_plate, three_point_bending
 from .common import Check
 from .impact import bar_checks
 from .patch import conservation_checks, patch_checks
@@ -22,7 +22,8 @@ CASES = [
     ("conservation", lambda m, q: conservation_checks(m)),
     ("bar", lambda m, q: bar_checks(m, 3, 0.025 if q else 0.0125)),
     ("plate", lambda m, q: [oscillating_plate(m, dx=0.002 if q else 0.001, periods=1.6)]),
-    ("cantilever", lambda m, q: [ice_cantilever(m, dx=0.025 if q else 0.0125, periods=2.2)]),
+    ("cantilever", lambda m, q: [ice_cantilever(m, dx=0.025 if q else 0.01, periods=2.2)]),
+    ("bending", lambda m, q: [three_point_bending(m, dx=0.0125 if q else 0.00625)]),
 ]
 
 
