@@ -120,20 +120,30 @@ def three_point_bending(method="symmetric", dx=0.0125, speed=0.02, t_end=0.045, 
     L = S + 2 * over
     n = (int(round(L / dx)), int(round(b / dx)), int(round(d / dx)))
     pos = lattice(n, dx, (-0.5 * L, -0.5 * b, 0.0))
-    pos[:, 2] += 1e-4                    # bottom contact spheres just clear of the rollers
+    # bottom contact spheres 0.1 mm clear of the rollers: the particles nearest a roller's top
+    # line sit off it by `off`; their distance to the roller axis (0, -r) must be r + r_c
+    off = np.abs(np.abs(pos[:, 0]) - 0.5 * S).min()
+    r_c = case.contact.thickness * dx
+    z_bottom = math.sqrt((r_roll + r_c + 1e-4) ** 2 - off ** 2) - r_roll
+    pos[:, 2] += z_bottom - pos[:, 2].min()
     top = pos[:, 2] > pos[:, 2].max() - 0.5 * dx
     mid = np.abs(pos[:, 0]) < 1.5 * dx
     load = (top & mid).astype(np.uint8)
     model, state, control, solver, dt = make_solver(case, pos, load, np.zeros_like(pos))
     t, fz = [], []
     structure = solver.structure
+    first_failure = np.nan
+    loaded = load.astype(bool)
     while state.t < t_end:
         solver.step(state, control, dt)
         t.append(state.t)
         fz.append(-structure.reaction(state)[2])
+        if np.isnan(first_failure) and state.failed[~loaded].any():
+            first_failure = fz[-1]          # the outer fibre reached sigma_f: the beam breaks
     t, fz = np.array(t), np.array(fz)
     expected = 2.0 * sigma_f * b * d * d / (3.0 * S)
-    return Check("three-point bending (3D)", method, "failure load (N)", float(fz.max()), expected,
-                 0.15, f"dx = {dx} m ({n[2]} particles through the depth), elastic-brittle, "
-                       f"push {speed} m/s; failed {state.failed.mean():.1%}",
+    return Check("three-point bending (3D)", method, "load at first failure (N)",
+                 float(first_failure), expected, 0.15,
+                 f"dx = {dx} m ({n[2]} particles through the depth), elastic-brittle, push "
+                 f"{speed} m/s; peak load {fz.max():.4g} N; failed {state.failed.mean():.1%}",
                  {"time": t, "support_force": fz})
