@@ -127,10 +127,7 @@ def front_x(geom: StructureGeometry, z_lo: float, z_hi: float, half_width: float
     xs = []
     for m in geom.components:
         for z in np.linspace(z_lo, z_hi, 5):
-            sec = m.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
-            if sec is None:
-                continue
-            v = sec.vertices
+            v = waterline_segments(m, z).reshape(-1, 3)
             v = v[np.abs(v[:, 1]) <= half_width]
             if len(v):
                 xs.append(v[:, 0].min())
@@ -138,3 +135,10 @@ def front_x(geom: StructureGeometry, z_lo: float, z_hi: float, half_width: float
         raise CaseError(f"the structure does not reach the ice: no part of it lies between "
                         f"z = {z_lo:g} and {z_hi:g} m within |y| <= {half_width:g} m")
     return float(min(xs))
+
+
+def waterline_segments(mesh: trimesh.Trimesh, z: float) -> np.ndarray:
+    """The mesh's section by the plane at height z as line segments (k, 2, 3)."""
+    seg = trimesh.intersections.mesh_plane(mesh, plane_normal=[0.0, 0.0, 1.0],
+                                           plane_origin=[0.0, 0.0, z])
+    return np.asarray(seg, dtype=np.float64).reshape(-1, 2, 3)

@@ -39,9 +39,9 @@ def plot_displacement(model, state, path: Path, title: str, outline=None):
         order = np.argsort(x[:, 2])       # top layer drawn last
         sc = ax.scatter(x[order, 0], x[order, 1], c=u[order], s=4, cmap="viridis",
                         marker="s", linewidths=0)
-        if outline:
-            for line in outline:
-                ax.fill(line[:, 0], line[:, 1], color="0.4", zorder=3, lw=0)
+        if outline is not None and len(outline):
+            from matplotlib.collections import LineCollection
+            ax.add_collection(LineCollection(outline, colors="0.2", linewidths=1.5, zorder=3))
         else:
             ax.add_patch(plt.Circle((0, 0), model.column_radius, color="0.4", zorder=3))
         ax.set_ylabel("y (m)")

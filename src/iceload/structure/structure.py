@@ -12,6 +12,7 @@ import numpy as np
 
 from ..contact.loops import ANALYTIC, GRID, support_reaction
 from ..geometry.sdf import build_sdf
+from ..geometry.shapes import waterline_segments
 
 PANEL = 0.5          # m, side of the local-pressure panels
 
@@ -44,14 +45,10 @@ class RigidStructure:
     def stable_dt(self) -> float:
         return np.inf
 
-    def waterline_outline(self, z: float = 0.0) -> list:
-        """Closed polylines (k, 2) of the structure's section at height z (for plan views)."""
-        lines = []
-        for m in self.geometry.components:
-            sec = m.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
-            if sec is not None:
-                lines += [np.asarray(d)[:, :2] for d in sec.discrete]
-        return lines
+    def waterline_outline(self, z: float = 0.0) -> np.ndarray:
+        """Segments (k, 2, 2) of the structure's section at height z (for plan views)."""
+        segs = [waterline_segments(m, z)[:, :, :2] for m in self.geometry.components]
+        return np.concatenate(segs) if segs else np.zeros((0, 2, 2))
 
     def advance(self, state, dt) -> None:
         """Move the structure over dt under the current contact forces (rigid: nothing)."""
