@@ -34,3 +34,32 @@ def update_ice_stress(s, L, dt, eps_p, failed, mat, mode):
         newly = True
         apply_failed_mode(s, mode, p_old, trd, dt, K)
     return deps, trd, newly
+
+
+@njit(cache=True, inline="always")
+def _contract(s, L):
+    acc = 0.0
+    for a in range(3):
+        for b in range(3):
+            acc += s[a, b] * L[a, b]
+    return acc
+
+
+@njit(cache=True, inline="always")
+def advance_particle_stress(i, sigma, L, dt, vol, eps_p, failed, mat, mode, e_int, e_plastic,
+                            newly_failed):
+    """update_ice_stress for particle i with its bookkeeping: stress work
+    e_int += dt V (sigma_old + sigma_new)/2 : L, plastic work e_plastic += V sigma_y d eps_p
+    (mid-increment yield stress), plastic strain and the failure flags. Returns tr(D)."""
+    s = sigma[i]
+    work0 = _contract(s, L)
+    y0 = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
+    deps, trd, newly = update_ice_stress(s, L, dt, eps_p[i], failed[i] != 0, mat, mode)
+    e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
+    if deps > 0.0:
+        eps_p[i] += deps
+        e_plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
+    if newly:
+        failed[i] = 1
+        newly_failed[i] = 1
+    return trd

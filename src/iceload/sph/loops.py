@@ -11,21 +11,12 @@ import math
 
 from numba import njit, prange
 
-from ..constitutive.ice import update_ice_stress
-from ..model.materials import MAT_C, MAT_EP, MAT_YIELD
+from ..constitutive.ice import advance_particle_stress
+from ..model.materials import MAT_C
 from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
 from .physics.artificial_stress import artificial_stress_tensor
 from .physics.gradient import invert_correction
 from .physics.viscosity import monaghan_pi
-
-
-@njit(cache=True, inline="always")
-def _contract(s, L):
-    acc = 0.0
-    for a in range(3):
-        for b in range(3):
-            acc += s[a, b] * L[a, b]
-    return acc
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -97,18 +88,8 @@ def deformation_stress_pass(x, v, mass, rho, h, kind, dim, offsets, indices, ski
             L[0, b] = l00 * C[b, 0] + l01 * C[b, 1] + l02 * C[b, 2]
             L[1, b] = l10 * C[b, 0] + l11 * C[b, 1] + l12 * C[b, 2]
             L[2, b] = l20 * C[b, 0] + l21 * C[b, 1] + l22 * C[b, 2]
-        s = sigma[i]
-        vol = mass[i] / rho[i]
-        work0 = _contract(s, L)
-        y0 = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
-        deps, trd, newly = update_ice_stress(s, L, dt, eps_p[i], failed[i] != 0, mat, mode)
-        e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
-        if deps > 0.0:
-            eps_p[i] += deps
-            e_plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
-        if newly:
-            failed[i] = 1
-            newly_failed[i] = 1
+        advance_particle_stress(i, sigma, L, dt, mass[i] / rho[i], eps_p, failed, mat, mode,
+                                e_int, e_plastic, newly_failed)
 
 
 @njit(cache=True, parallel=True)

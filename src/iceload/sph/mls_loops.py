@@ -20,20 +20,11 @@ import math
 
 from numba import njit, prange
 
-from ..constitutive.ice import update_ice_stress
-from ..model.materials import MAT_C, MAT_EP, MAT_YIELD
+from ..constitutive.ice import advance_particle_stress
+from ..model.materials import MAT_C
 from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
 from .physics.mls import mls_inverse, shape_gradient, stabilization_eta
 from .physics.viscosity import monaghan_pi
-
-
-@njit(cache=True, inline="always")
-def _contract(s, L):
-    acc = 0.0
-    for a in range(3):
-        for b in range(3):
-            acc += s[a, b] * L[a, b]
-    return acc
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -130,18 +121,8 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
             L[0, b] = a00 * c0 + a01 * c1 + a02 * c2
             L[1, b] = a10 * c0 + a11 * c1 + a12 * c2
             L[2, b] = a20 * c0 + a21 * c1 + a22 * c2
-        s = sigma[i]
-        vol = vol0[i]
-        work0 = _contract(s, L)
-        y0p = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
-        deps, trd, newly = update_ice_stress(s, L, dt, eps_p[i], failed[i] != 0, mat, mode)
-        e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
-        if deps > 0.0:
-            eps_p[i] += deps
-            e_plastic[i] += vol * (y0p + 0.5 * mat[MAT_EP] * deps) * deps
-        if newly:
-            failed[i] = 1
-            newly_failed[i] = 1
+        advance_particle_stress(i, sigma, L, dt, vol0[i], eps_p, failed, mat, mode, e_int,
+                                e_plastic, newly_failed)
 
 
 @njit(cache=True, parallel=True)

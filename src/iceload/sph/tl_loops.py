@@ -20,21 +20,12 @@ import math
 from numba import njit, prange
 
 from ..constitutive.failure import KEEP
-from ..constitutive.ice import update_ice_stress
-from ..model.materials import MAT_C, MAT_EP, MAT_YIELD
+from ..constitutive.ice import advance_particle_stress
+from ..model.materials import MAT_C
 from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
 from .physics.gradient import invert_correction
 from .physics.total_lagrangian import hourglass_coefficient, inverse3
 from .physics.viscosity import monaghan_pi
-
-
-@njit(cache=True, inline="always")
-def _contract(s, L):
-    acc = 0.0
-    for a in range(3):
-        for b in range(3):
-            acc += s[a, b] * L[a, b]
-    return acc
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -221,16 +212,8 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
         rho[i] = rho0 / J
         vi = mass[i] / rho[i]
         vol[i] = vi
-        work0 = _contract(s, L)
-        y0 = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
-        deps, trd, newly = update_ice_stress(s, L, dt, eps_p[i], failed[i] != 0, mat, mode)
-        e_int[i] += 0.5 * dt * vi * (work0 + _contract(s, L))
-        if deps > 0.0:
-            eps_p[i] += deps
-            e_plastic[i] += vi * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
-        if newly:
-            failed[i] = 1
-            newly_failed[i] = 1
+        advance_particle_stress(i, sigma, L, dt, vi, eps_p, failed, mat, mode, e_int, e_plastic,
+                                newly_failed)
         # P = J sigma F^-T (P_ab = J sum_c s_ac Finv_bc), Q = P C
         for a in range(3):
             sa0 = s[a, 0]
