@@ -95,6 +95,13 @@ def gradient_factor(h: float, kind: int, dim: int) -> float:
 
 
 @njit(cache=True, inline="always")
+def kernel_constants(h: float, kind: int, dim: int):
+    """(1/h, C/h^(d+1), C/h^d, support^2): what the pair loops hoist out of the pair loop."""
+    return (1.0 / h, gradient_factor(h, kind, dim), value_factor(h, kind, dim),
+            (support_factor(kind) * h) ** 2)
+
+
+@njit(cache=True, inline="always")
 def kernel_w(r: float, h: float, kind: int, dim: int) -> float:
     """W(r, h) in 1/m^dim."""
     return value_factor(h, kind, dim) * shape_w(r / h, kind)

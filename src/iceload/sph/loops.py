@@ -13,7 +13,7 @@ from numba import njit, prange
 
 from ..constitutive.ice import advance_particle_stress
 from ..model.materials import MAT_C
-from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
+from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.artificial_stress import artificial_stress_tensor
 from .physics.gradient import invert_correction
 from .physics.viscosity import monaghan_pi
@@ -33,9 +33,7 @@ def deformation_stress_pass(x, v, mass, rho, h, kind, dim, offsets, indices, ski
     volumes (no dependence on the order of the threads).
     """
     n = x.shape[0]
-    inv_h = 1.0 / h
-    cg = gradient_factor(h, kind, dim)
-    rs2 = (support_factor(kind) * h) ** 2
+    inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
     for i in prange(n):
         m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
         l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
@@ -120,10 +118,7 @@ def momentum_pass(x, v, mass, rho, vol, Q, h, kind, dim, offsets, indices, skip,
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h = 1.0 / h
-    cg = gradient_factor(h, kind, dim)
-    cw = value_factor(h, kind, dim)
-    rs2 = (support_factor(kind) * h) ** 2
+    inv_h, cg, cw, rs2 = kernel_constants(h, kind, dim)
     for i in prange(n):
         a0 = 0.0
         a1 = 0.0

@@ -22,7 +22,7 @@ from numba import njit, prange
 
 from ..constitutive.ice import advance_particle_stress
 from ..model.materials import MAT_C
-from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
+from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.mls import mls_inverse, shape_gradient, stabilization_eta
 from .physics.viscosity import monaghan_pi
 
@@ -43,10 +43,8 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
     (as in the symmetric formulation). The density is advanced afterwards (mls_density_pass).
     """
     n = x.shape[0]
-    inv_h = 1.0 / h
-    cw = value_factor(h, kind, dim)
+    inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
     w0 = cw * shape_w(0.0, kind)
-    rs2 = (support_factor(kind) * h) ** 2
     for i in prange(n):
         m0 = vol0[i] * w0
         m1x = m1y = m1z = 0.0
@@ -159,10 +157,7 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h = 1.0 / h
-    cg = gradient_factor(h, kind, dim)
-    cw = value_factor(h, kind, dim)
-    rs2 = (support_factor(kind) * h) ** 2
+    inv_h, cg, cw, rs2 = kernel_constants(h, kind, dim)
     for i in prange(n):
         f0 = 0.0
         f1 = 0.0
@@ -264,10 +259,8 @@ def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, indices, skip,
     sum_i f_i . v_i = -sum_k V_k sigma_k : L_k - sum visc. a_i = f_i / m_i.
     """
     n = x.shape[0]
-    inv_h = 1.0 / h
-    cw = value_factor(h, kind, dim)
+    inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
     w0 = shape_w(0.0, kind)
-    rs2 = (support_factor(kind) * h) ** 2
     for i in prange(n):
         if skip[i]:
             acc[i, 0] = 0.0

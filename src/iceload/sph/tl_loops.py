@@ -22,7 +22,7 @@ from numba import njit, prange
 from ..constitutive.failure import KEEP
 from ..constitutive.ice import advance_particle_stress
 from ..model.materials import MAT_C
-from .kernels import gradient_factor, shape_dw, shape_w, support_factor, value_factor
+from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.gradient import invert_correction
 from .physics.total_lagrangian import hourglass_coefficient, inverse3
 from .physics.viscosity import monaghan_pi
@@ -57,9 +57,7 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
     exactly (used by the hourglass energy bookkeeping of tl_force_pass).
     """
     n = X.shape[0]
-    inv_h = 1.0 / h
-    cg = gradient_factor(h, kind, dim)
-    rs2 = (support_factor(kind) * h) ** 2
+    inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
     for i in prange(n):
         C = C_out[i]
         L = L_out[i]
@@ -263,10 +261,7 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, indices, skip
     """
     n = X.shape[0]
     c0 = mat[MAT_C]
-    inv_h = 1.0 / h
-    cg = gradient_factor(h, kind, dim)
-    cw = value_factor(h, kind, dim)
-    rs2 = (support_factor(kind) * h) ** 2
+    inv_h, cg, cw, rs2 = kernel_constants(h, kind, dim)
     for i in prange(n):
         a0 = 0.0
         a1 = 0.0
