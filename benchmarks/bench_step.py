@@ -64,6 +64,7 @@ def profile(model, state, control, form, solver, dt, steps):
     from iceload.sph import loops
     skip = form.skip_mask(state)
     nl = solver.nlist
+    pj, pg, pn = form.support_list(nl)
     m = model
     out = {}
 
@@ -74,17 +75,17 @@ def profile(model, state, control, form, solver, dt, steps):
         out[name] = (time.perf_counter() - t0) / steps
 
     clock("deformation+stress", lambda: loops.deformation_stress_pass(
-        state.position, state.velocity, m.mass, state.density, m.h, m.kernel, m.dim,
+        state.position, state.velocity, m.mass, state.volume, m.h, m.kernel, m.dim,
         nl.offsets, nl.indices, skip, state.stress, state.plastic_strain, state.failed,
         m.material_table, m.failed_mode, dt, state.correction, state.velocity_gradient,
-        state.stress_work, state.plastic_work, state.newly_failed))
+        state.stress_work, state.plastic_work, state.newly_failed, pj, pg, pn))
     clock("corrected stress", lambda: loops.corrected_stress_pass(
         state.stress, state.correction, state.velocity_gradient, m.mass, state.density, 0.0,
-        state.corrected_stress, state.volume))
+        state.corrected_stress, state.volume, form.volume_stress))
     clock("momentum", lambda: loops.momentum_pass(
         state.position, state.velocity, m.mass, state.density, state.volume,
-        state.corrected_stress, m.h,
-        m.kernel, m.dim, nl.offsets, nl.indices, skip, m.material_table, m.viscosity_alpha,
+        state.corrected_stress, form.volume_stress, m.h,
+        m.kernel, m.dim, nl.offsets, pj, pg, pn, m.material_table, m.viscosity_alpha,
         m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
         state.art_stress, state.acceleration, state.visc_power))
     clock("contact (exact cylinder)", lambda: solver._contact(state, dt))

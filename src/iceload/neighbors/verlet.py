@@ -18,7 +18,7 @@ from .cell_list import build_cell_list
 @dataclass
 class NeighborList:
     offsets: np.ndarray            # (N+1,) int64
-    indices: np.ndarray            # (offsets[-1],) int64, sorted by i then by cell
+    indices: np.ndarray            # (offsets[-1],) int32 (half the memory traffic), by i then cell
     reference_position: np.ndarray  # (N, 3) positions at the last build
     radius: float                  # support + skin (m)
     skin: float                    # m
@@ -79,13 +79,15 @@ def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
     """All pairs (i, j != i) with |x_i - x_j| < radius, as CSR (offsets, indices)."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     n = x.shape[0]
+    if n >= 2 ** 31:
+        raise ValueError(f"{n} particles: the neighbor list holds int32 indices (< 2^31)")
     origin, dims, cell_size, cell_start, cell_particles = build_cell_list(x, radius)
     counts = np.zeros(n, dtype=np.int64)
-    none = np.empty(0, dtype=np.int64)
+    none = np.empty(0, dtype=np.int32)
     _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, counts, none, False)
     offsets = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=offsets[1:])
-    indices = np.empty(offsets[-1], dtype=np.int64)
+    indices = np.empty(offsets[-1], dtype=np.int32)
     _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, offsets, indices, True)
     return offsets, indices
 

@@ -14,5 +14,7 @@ ETA2 = 0.01
 def monaghan_pi(vdotx, r2, h, c_mean, rho_mean, alpha, beta):
     if vdotx >= 0.0:
         return 0.0
-    mu = h * vdotx / (r2 + ETA2 * h * h)
-    return (-alpha * c_mean * mu + beta * mu * mu) / rho_mean
+    # mu (beta mu - alpha c) / rho with mu = h v.x / den, written with one division
+    hv = h * vdotx
+    den = r2 + ETA2 * h * h
+    return hv * (beta * hv - alpha * c_mean * den) / (den * den * rho_mean)
