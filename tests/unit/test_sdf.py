@@ -95,3 +95,22 @@ def test_built_shapes_are_closed_and_reach_the_ice(shape):
         assert m.is_watertight and m.volume > 0
     expected = {"cylinder": -1.0, "pyramids": -1.5, "ring": -1.5}[shape]
     assert front_x(geom, -0.25, 0.25, 2.0) == pytest.approx(expected, abs=1e-3)
+
+
+@pytest.mark.parametrize("shape", ("ring", "pyramids"))
+def test_structure_grid_covers_where_the_drifting_ice_goes(shape):
+    """The built model's grid must reach the column and add-on surfaces that the ice drifts
+    onto during the run, not only those near its initial front: points on the column at
+    |y| = 0.9 m (x = -0.44 m) and behind it are found at their analytic distance."""
+    from iceload.contact.loops import signed_distances
+    from iceload.model.builder import build
+    case = iceload.load_case("demo", {"structure.shape": shape, "time.end": 1.0})
+    model, state, control, structure = build(case)
+    assert state.position[:, 0].max() < -0.9          # the ice starts in front of the column
+    phi = np.linspace(-0.6 * np.pi, 0.6 * np.pi, 41)
+    r = 1.05                                           # just outside the column (radius 1)
+    z = -1.0                                           # below the add-ons, on the bare column
+    pts = np.stack([-r * np.cos(phi), r * np.sin(phi), np.full_like(phi, z)], axis=1)
+    d = signed_distances(structure, pts)
+    assert np.all(np.isfinite(d))
+    np.testing.assert_allclose(d, r - 1.0, atol=0.05 * DX)

@@ -338,3 +338,22 @@ def test_gradients_of_linear_field_interior(dim, kind, factor):
     dc = derivative(x, vol, np.ones(len(x)), h, offsets, indices, kind, dim)
     assert np.abs(dc[inner]).max() < 1e-9 / dx
     assert np.abs(dc[~inner]).max() > 0.1 / dx
+
+
+def test_artificial_stress_force_conserves_momentum_and_acts():
+    """Gray's artificial stress (its own pair pass over the support list): the extra force is
+    non-zero for a stressed cloud and still sums to zero."""
+    extra = {"method.artificial_stress": 0.3}
+    model, state, form, solver, rng = make_block(3, seed=7, extra=extra)
+    n = model.num_particles
+    state.stress[:] = random_stress(rng, n, 3)
+    state.velocity[:] = rng.normal(size=(n, 3))
+    form.internal_acceleration(state, solver.nlist, 0.0)
+    with_art = state.acceleration.copy()
+    f = model.mass[:, None] * with_art
+    assert np.abs(f.sum(axis=0)).max() < 1e-12 * np.abs(f).sum()
+    model0, state0, form0, solver0, _ = make_block(3, seed=7)
+    state0.stress[:] = state.stress
+    state0.velocity[:] = state.velocity
+    form0.internal_acceleration(state0, solver0.nlist, 0.0)
+    assert np.abs(with_art - state0.acceleration).max() > 1e-6 * np.abs(with_art).max()

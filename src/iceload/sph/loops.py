@@ -7,10 +7,11 @@ results do not depend on thread scheduling. ``skip`` marks particles that left t
 
 Support list. The Verlet list holds every pair within support + skin (about 1.35x the pairs
 within the support at the default skin). The first pass of a step (deformation_stress_pass)
-visits it once with distance tests only, and writes for particle i the neighbours j inside the
-support that take part (j not skipped, r > 0) at pair_j[offsets[i] : offsets[i] + pair_n[i]];
-its sums then run over that list free of tests, and store the kernel-gradient factor
-g_ij = dW/dr / r in pair_g. The momentum pass of the same step reads both: no distance test,
+visits it, and writes for particle i the neighbours j inside the support that take part
+(j not skipped, r > 0) and their kernel-gradient factor g_ij = dW/dr / r at
+pair_j/pair_g[offsets[i] : offsets[i] + pair_n[i]] (a loop of distance tests followed by a
+test-free loop over the compacted list measured slower: the second visit of x_j costs more
+than the branch it saves). The momentum pass of the same step reads both: no distance test,
 square root, division or kernel evaluation in its pair loop, and no entry outside the support.
 Positions do not change between the two passes, so the factor is the one the momentum pass
 would compute.
@@ -54,28 +55,22 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, ski
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
-            # 1. the support list of i: a short loop of distance tests, no arithmetic beyond
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
             for p in range(offsets[i], offsets[i + 1]):
                 j = indices[p]
                 d0 = xi0 - x[j, 0]
                 d1 = xi1 - x[j, 1]
                 d2 = xi2 - x[j, 2]
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
-                if r2 < rs2 and r2 > 0.0 and not skip[j]:
-                    pair_j[k] = j
-                    k += 1
-            # 2. the sums over it, free of tests
-            vi0 = v[i, 0]
-            vi1 = v[i, 1]
-            vi2 = v[i, 2]
-            for p in range(offsets[i], k):
-                j = pair_j[p]
-                d0 = xi0 - x[j, 0]
-                d1 = xi1 - x[j, 1]
-                d2 = xi2 - x[j, 2]
-                r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                if r2 >= rs2 or r2 == 0.0 or skip[j]:
+                    continue
+                r = math.sqrt(r2)
                 gw = cg * shape_dw(r * inv_h, kind) / r
-                pair_g[p] = gw
+                pair_j[k] = j
+                pair_g[k] = gw
+                k += 1
                 f = vol[j] * gw
                 g0 = f * d0
                 g1 = f * d1
@@ -132,11 +127,11 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pair_g, pair_n,
-                  mat, alpha, beta, art_eps, art_n, w_dp, R, acc, visc_power):
+def momentum_pass(x, v, mass, rho, vol, Q, P, h, offsets, pair_j, pair_g, pair_n, mat, alpha,
+                  beta, acc, visc_power):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
-    a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij + m_j (R_i + R_j) f_ij^n e_ij ]
+    a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij ]
 
     (V_j / rho_i = m_j / (rho_i rho_j)). The stress term is the adjoint of the renormalized
     velocity gradient of deformation_stress_pass (Bonet & Lok 1999): antisymmetric in (i, j),
@@ -146,15 +141,15 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
     The viscosity uses the plain kernel gradient:
     visc_power_i = 0.5 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0 (W) is always a dissipation.
     The pairs are the support list of this step (module docstring): a skipped particle has
-    none, and e_ij = g_ij (x_i - x_j).
+    none, and e_ij = g_ij (x_i - x_j). The artificial stress, when on, is added by
+    artificial_stress_force_pass (a branch for it in this loop stops its vectorisation).
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
         s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
-        b0 = b1 = b2 = 0.0          # viscosity and artificial stress
+        b0 = b1 = b2 = 0.0          # viscosity
         pv = 0.0
         xi0 = x[i, 0]
         xi1 = x[i, 1]
@@ -183,23 +178,13 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
             u1 = vi1 - v[j, 1]
             u2 = vi2 - v[j, 2]
             vdx = u0 * d0 + u1 * d1 + u2 * d2
-            mj = mass[j]
             if vdx < 0.0:
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
-                f = mj * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
                 b0 -= f * e0
                 b1 -= f * e1
                 b2 -= f * e2
                 pv += f * (u0 * e0 + u1 * e1 + u2 * e2)
-            if art_eps > 0.0:
-                r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-                f = mj * (cw * shape_w(r * inv_h, kind) / w_dp) ** art_n
-                b0 += f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
-                           + (R[i, 0, 2] + R[j, 0, 2]) * e2)
-                b1 += f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
-                           + (R[i, 1, 2] + R[j, 1, 2]) * e2)
-                b2 += f * ((R[i, 2, 0] + R[j, 2, 0]) * e0 + (R[i, 2, 1] + R[j, 2, 1]) * e1
-                           + (R[i, 2, 2] + R[j, 2, 2]) * e2)
         inv_rhoi = 1.0 / rhoi
         acc[i, 0] = (Q[i, 0, 0] * s0 + Q[i, 0, 1] * s1 + Q[i, 0, 2] * s2 + t0) * inv_rhoi + b0
         acc[i, 1] = (Q[i, 1, 0] * s0 + Q[i, 1, 1] * s1 + Q[i, 1, 2] * s2 + t1) * inv_rhoi + b1
@@ -211,3 +196,33 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
 def artificial_stress_pass(sigma, rho, eps, R):
     for i in prange(sigma.shape[0]):
         artificial_stress_tensor(sigma[i], rho[i], eps, R[i])
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_g, pair_n, art_n,
+                                 w_dp, R, acc):
+    """Adds Gray's artificial stress force to acc (after momentum_pass):
+    a_i += sum_j m_j (R_i + R_j) f_ij^n e_ij, f_ij = W_ij / W(dp), over the support list."""
+    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
+    for i in prange(x.shape[0]):
+        a0 = a1 = a2 = 0.0
+        for p in range(offsets[i], offsets[i] + pair_n[i]):
+            j = pair_j[p]
+            d0 = x[i, 0] - x[j, 0]
+            d1 = x[i, 1] - x[j, 1]
+            d2 = x[i, 2] - x[j, 2]
+            fw = pair_g[p]
+            e0 = fw * d0
+            e1 = fw * d1
+            e2 = fw * d2
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            f = mass[j] * (cw * shape_w(r * inv_h, kind) / w_dp) ** art_n
+            a0 += f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
+                       + (R[i, 0, 2] + R[j, 0, 2]) * e2)
+            a1 += f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
+                       + (R[i, 1, 2] + R[j, 1, 2]) * e2)
+            a2 += f * ((R[i, 2, 0] + R[j, 2, 0]) * e0 + (R[i, 2, 1] + R[j, 2, 1]) * e1
+                       + (R[i, 2, 2] + R[j, 2, 2]) * e2)
+        acc[i, 0] += a0
+        acc[i, 1] += a1
+        acc[i, 2] += a2

@@ -8,6 +8,8 @@ same neighbourhoods). Order per step (formulations/mls.py):
 
 1. ``mls_deformation_pass``: moment matrix M_i, M_i^{-1} (stored), velocity gradient L_i, stress
    update, failure, stress and plastic work; weights use start-of-step volumes ``vol0``;
+   it writes the step's support list (sph/support.py: neighbours within the support and W_ij),
+   which passes 3 and 4 read instead of the Verlet list (no distance test, no square root);
 2. ``mls_density_pass``: rho_i <- rho_i exp(-tr(L_i) dt), V_i = m_i / rho_i;
 3. ``mls_stabilization_pass``: zero-energy-mode stabilisation (pair part and tensor T_i),
    Monaghan viscosity, Q_i = V_i sigma_i - T_i / 2, dissipation -> visc_power;
@@ -30,7 +32,8 @@ from .physics.viscosity import monaghan_pi
 @njit(cache=True, parallel=True, fastmath=True)
 def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip, ql,
                          sigma, eps_p, failed, mat, mode, dt,
-                         Minv_out, status_out, L_out, e_int, e_plastic, newly_failed):
+                         Minv_out, status_out, L_out, e_int, e_plastic, newly_failed,
+                         pair_j, pair_w, pair_n):
     """Per particle i: moment matrix, its (regularised) inverse, velocity gradient, stress.
 
     With y_j = x_j - x_i, w_ij = V_j W(|y_j|, h) (V_j = vol0_j, start of step) and the self
@@ -41,6 +44,8 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
     u_j = v_j - v_i (the self term has u = 0). Then sigma_i from update_ice_stress; the stress
     work 0.5 dt V_i (sigma^n + sigma^{n+1}) : L_i -> e_int and the plastic work -> e_plastic
     (as in the symmetric formulation). The density is advanced afterwards (mls_density_pass).
+    Writes the step's support list (sph/support.py): the neighbours j with |y_j| < support, j
+    not skipped, and W_ij in pair_w; the later passes of the step read it.
     """
     n = x.shape[0]
     inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
@@ -51,22 +56,30 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
         q00 = q01 = q02 = q11 = q12 = q22 = 0.0
         su0 = su1 = su2 = 0.0
         t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
+        k = offsets[i]
         if not skip[i]:
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
-            vi0 = v[i, 0]
-            vi1 = v[i, 1]
-            vi2 = v[i, 2]
             for p in range(offsets[i], offsets[i + 1]):
                 j = indices[p]
                 y0 = x[j, 0] - xi0
                 y1 = x[j, 1] - xi1
                 y2 = x[j, 2] - xi2
-                r2 = y0 * y0 + y1 * y1 + y2 * y2
-                if r2 >= rs2 or skip[j]:
-                    continue
-                w = vol0[j] * cw * shape_w(math.sqrt(r2) * inv_h, kind)
+                if y0 * y0 + y1 * y1 + y2 * y2 < rs2 and not skip[j]:
+                    pair_j[k] = j
+                    k += 1
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            for p in range(offsets[i], k):
+                j = pair_j[p]
+                y0 = x[j, 0] - xi0
+                y1 = x[j, 1] - xi1
+                y2 = x[j, 2] - xi2
+                wk = cw * shape_w(math.sqrt(y0 * y0 + y1 * y1 + y2 * y2) * inv_h, kind)
+                pair_w[p] = wk
+                w = vol0[j] * wk
                 u0 = w * (v[j, 0] - vi0)
                 u1 = w * (v[j, 1] - vi1)
                 u2 = w * (v[j, 2] - vi2)
@@ -95,6 +108,7 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
                 t20 += u2 * y0
                 t21 += u2 * y1
                 t22 += u2 * y2
+        pair_n[i] = k - offsets[i]
         Mi = Minv_out[i]
         status_out[i] = mls_inverse(m0, m1x, m1y, m1z, q00, q01, q02, q11, q12, q22, dim, ql,
                                     Mi)
@@ -133,8 +147,9 @@ def mls_density_pass(L, mass, rho, dt, vol):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets, indices,
-                           skip, mat, alpha, beta, stab_coef, Q_out, f_out, visc_power):
+def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets, pair_j,
+                           pair_w, pair_n, skip, mat, alpha, beta, stab_coef, Q_out, f_out,
+                           visc_power):
     """Per particle i: pair forces of the stabilisation and of the viscosity, the tensor
     Q_i = V_i sigma_i - T_i / 2 that the adjoint force contracts with grad psi, dissipation.
 
@@ -157,7 +172,7 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h, cg, cw, rs2 = kernel_constants(h, kind, dim)
+    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
         f0 = 0.0
         f1 = 0.0
@@ -175,21 +190,17 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
             rhoi = rho[i]
             voli = vol[i]
             Li = L[i]
-            for p in range(offsets[i], offsets[i + 1]):
-                j = indices[p]
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
                 d0 = x[j, 0] - xi0
                 d1 = x[j, 1] - xi1
                 d2 = x[j, 2] - xi2
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
-                if r2 >= rs2 or skip[j]:
-                    continue
-                r = math.sqrt(r2)
-                q = r * inv_h
                 u0 = v[j, 0] - vi0
                 u1 = v[j, 1] - vi1
                 u2 = v[j, 2] - vi2
                 if stab_coef > 0.0:
-                    eta = stabilization_eta(stab_coef, voli, vol[j], cw * shape_w(q, kind), r2, h)
+                    eta = stabilization_eta(stab_coef, voli, vol[j], pair_w[p], r2, h)
                     Lj = L[j]
                     e0 = u0 - 0.5 * ((Li[0, 0] + Lj[0, 0]) * d0 + (Li[0, 1] + Lj[0, 1]) * d1
                                      + (Li[0, 2] + Lj[0, 2]) * d2)
@@ -218,7 +229,8 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
                     vdx = u0 * d0 + u1 * d1 + u2 * d2
                     pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
                     if pi_ij != 0.0:
-                        fw = cg * shape_dw(q, kind) / r
+                        r = math.sqrt(r2)
+                        fw = cg * shape_dw(r * inv_h, kind) / r
                         mpi = mass[j] * pi_ij * fw
                         f0 += mass[i] * mpi * d0
                         f1 += mass[i] * mpi * d1
@@ -246,20 +258,22 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, indices, skip, acc):
+def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_w, pair_n, skip,
+                   acc):
     """Adjoint (Galerkin) internal force, gather form, plus the pair forces already in acc:
 
         f_i = -sum_{k in N(i) + {i}} Q_k grad psi_i(x_k),   Q_k = V_k sigma_k - T_k / 2,
         grad psi_i(x_k) = rows 1..3 of M_k^{-1} p(x_i - x_k) w_ki,  w_ki = V_i W(|x_i - x_k|)
 
-    (V_i = vol0_i, the weight particle i had in M_k; k = i is the self term, y = 0). Because
+    (V_i = vol0_i, the weight particle i had in M_k; k = i is the self term, y = 0; k runs
+    over the support list of i, as the neighbour relation is symmetric, W_ki = W_ik). Because
     sum_i grad psi_i(x_k) = 0 (every k) the forces sum to zero; because sum_i x_i (x) grad
     psi_i(x_k) = I, sum_i f_i (x) x_i = -sum_k Q_k, whose antisymmetric part vanishes (sigma
     symmetric, and the stabilisation part cancels its pair part): no torque. Power:
     sum_i f_i . v_i = -sum_k V_k sigma_k : L_k - sum visc. a_i = f_i / m_i.
     """
     n = x.shape[0]
-    inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
+    _, _, cw, _ = kernel_constants(h, kind, dim)
     w0 = shape_w(0.0, kind)
     for i in prange(n):
         if skip[i]:
@@ -279,15 +293,12 @@ def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, indices, skip,
         f0 -= Qi[0, 0] * g0 + Qi[0, 1] * g1 + Qi[0, 2] * g2
         f1 -= Qi[1, 0] * g0 + Qi[1, 1] * g1 + Qi[1, 2] * g2
         f2 -= Qi[2, 0] * g0 + Qi[2, 1] * g1 + Qi[2, 2] * g2
-        for p in range(offsets[i], offsets[i + 1]):
-            k = indices[p]
+        for p in range(offsets[i], offsets[i] + pair_n[i]):
+            k = pair_j[p]
             y0 = xi0 - x[k, 0]
             y1 = xi1 - x[k, 1]
             y2 = xi2 - x[k, 2]
-            r2 = y0 * y0 + y1 * y1 + y2 * y2
-            if r2 >= rs2 or skip[k]:
-                continue
-            w = wi * shape_w(math.sqrt(r2) * inv_h, kind)
+            w = vol0[i] * pair_w[p]
             g0, g1, g2 = shape_gradient(Minv[k], y0, y1, y2, w)
             Qk = Q[k]
             f0 -= Qk[0, 0] * g0 + Qk[0, 1] * g1 + Qk[0, 2] * g2

@@ -96,14 +96,19 @@ class BeamStructure(RigidStructure):
 
 
 def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
-    """SDF grid over the region the ice can reach and the column model (rigid or beam)."""
+    """SDF grid over the region the ice can reach and the column model (rigid or beam).
+
+    The region is the ice's initial box swept by its drift over the run (drift velocity x
+    time.end) plus a margin, cut to the structure's box plus margin: the ice that drifts past
+    its initial front onto the structure must find the grid there."""
     if dim == 2:
         return Wall2D(case)
     dx = case.ice.spacing
     band = max(2.0 * case.smoothing_length, 4.0 * dx)
     margin = band + 2.0 * dx
-    lo = np.array(ice_lo, dtype=float) - margin
-    hi = np.array(ice_hi, dtype=float) + margin
+    sweep = np.asarray(case.ice.drift_velocity, dtype=float) * case.time.end
+    lo = np.array(ice_lo, dtype=float) + np.minimum(sweep, 0.0) - margin
+    hi = np.array(ice_hi, dtype=float) + np.maximum(sweep, 0.0) + margin
     # the ice can ride up and down the structure: give the grid room above and below
     reach = 2.0 + case.ice.thickness
     lo[2] = min(lo[2], -reach)

@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from ...constitutive.failure import REMOVE
-from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_stress_pass,
-                     momentum_pass)
+from ..loops import (artificial_stress_force_pass, artificial_stress_pass,
+                     corrected_stress_pass, deformation_stress_pass, momentum_pass)
+from ..support import SupportList
 
 
 class SymmetricRenormalized:
@@ -27,9 +28,7 @@ class SymmetricRenormalized:
     def __init__(self, model):
         self.model = model
         self._skip = np.zeros(model.num_particles, dtype=np.uint8)
-        self._pair_n = np.zeros(model.num_particles, dtype=np.int64)
-        self._pair_j = np.empty(0, dtype=np.int32)
-        self._pair_g = np.empty(0, dtype=np.float64)
+        self.support = SupportList(model.num_particles)   # pair_f: g_ij = dW/dr / r
         self.volume_stress = np.zeros((model.num_particles, 3, 3))   # P_i = V_i sigma_i C_i
 
     def allocate(self, state) -> None:
@@ -43,16 +42,6 @@ class SymmetricRenormalized:
             self._skip[:] = state.failed
         return self._skip
 
-    def support_list(self, nlist):
-        """Buffers of the support list (sph.loops docstring), one slot per Verlet entry; grown
-        with 25 % headroom when a rebuilt list outgrows them, so a rebuild rarely allocates."""
-        need = nlist.indices.shape[0]
-        if self._pair_j.shape[0] < need:
-            cap = int(need * 1.25) + 16
-            self._pair_j = np.empty(cap, dtype=np.int32)
-            self._pair_g = np.empty(cap, dtype=np.float64)
-        return self._pair_j, self._pair_g, self._pair_n
-
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
         return cfl * self.model.dt_length / (self.model.material.sound_speed + vmax)
 
@@ -62,7 +51,7 @@ class SymmetricRenormalized:
         if m.artificial_stress > 0.0:
             artificial_stress_pass(state.stress, state.density, m.artificial_stress,
                                    state.art_stress)
-        pair_j, pair_g, pair_n = self.support_list(nlist)
+        pair_j, pair_g, pair_n = self.support.arrays(nlist)
         np.divide(m.mass, state.density, out=state.volume)   # start-of-step V = m / rho
         deformation_stress_pass(state.position, state.velocity, m.mass, state.volume, m.h,
                                 m.kernel, m.dim, nlist.offsets, nlist.indices, skip,
@@ -74,8 +63,11 @@ class SymmetricRenormalized:
                               state.density, dt, state.corrected_stress, state.volume,
                               self.volume_stress)
         momentum_pass(state.position, state.velocity, m.mass, state.density, state.volume,
-                      state.corrected_stress, self.volume_stress, m.h, m.kernel, m.dim,
-                      nlist.offsets, pair_j, pair_g, pair_n, m.material_table,
-                      m.viscosity_alpha, m.viscosity_beta,
-                      m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
-                      state.art_stress, state.acceleration, state.visc_power)
+                      state.corrected_stress, self.volume_stress, m.h, nlist.offsets,
+                      pair_j, pair_g, pair_n, m.material_table, m.viscosity_alpha,
+                      m.viscosity_beta, state.acceleration, state.visc_power)
+        if m.artificial_stress > 0.0:
+            artificial_stress_force_pass(state.position, m.mass, m.h, m.kernel, m.dim,
+                                         nlist.offsets, pair_j, pair_g, pair_n,
+                                         m.artificial_stress_exponent, m.w_spacing,
+                                         state.art_stress, state.acceleration)
