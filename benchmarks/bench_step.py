@@ -64,7 +64,7 @@ def profile(model, state, control, form, solver, dt, steps):
     from iceload.sph import loops
     skip = form.skip_mask(state)
     nl = solver.nlist
-    pj, pg, pn = form.support_list(nl)
+    pj, _, pn = form.support.arrays(nl)
     m = model
     out = {}
 
@@ -78,16 +78,15 @@ def profile(model, state, control, form, solver, dt, steps):
         state.position, state.velocity, m.mass, state.volume, m.h, m.kernel, m.dim,
         nl.offsets, nl.indices, skip, state.stress, state.plastic_strain, state.failed,
         m.material_table, m.failed_mode, dt, state.correction, state.velocity_gradient,
-        state.stress_work, state.plastic_work, state.newly_failed, pj, pg, pn))
+        state.stress_work, state.plastic_work, state.newly_failed, pj, pn))
     clock("corrected stress", lambda: loops.corrected_stress_pass(
         state.stress, state.correction, state.velocity_gradient, m.mass, state.density, 0.0,
         state.corrected_stress, state.volume, form.volume_stress))
     clock("momentum", lambda: loops.momentum_pass(
         state.position, state.velocity, m.mass, state.density, state.volume,
-        state.corrected_stress, form.volume_stress, m.h,
-        m.kernel, m.dim, nl.offsets, pj, pg, pn, m.material_table, m.viscosity_alpha,
-        m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent, m.w_spacing,
-        state.art_stress, state.acceleration, state.visc_power))
+        state.corrected_stress, form.volume_stress, m.h, m.kernel, m.dim, nl.offsets, pj, pn,
+        m.material_table, m.viscosity_alpha, m.viscosity_beta, state.acceleration,
+        state.visc_power))
     clock("contact (exact cylinder)", lambda: solver._contact(state, dt))
     clock("contact (SDF grid, ring)", grid_contact(model, state, dt))
     clock("kick x2 + drift", lambda: (solver._kick(state, control, 0.5 * dt, True),

@@ -5,16 +5,15 @@ Drivers own ``prange`` and the neighbor traversal; physics comes from pure funct
 results do not depend on thread scheduling. ``skip`` marks particles that left the sums
 (failed particles in the ``remove`` mode).
 
-Support list. The Verlet list holds every pair within support + skin (about 1.35x the pairs
-within the support at the default skin). The first pass of a step (deformation_stress_pass)
-visits it, and writes for particle i the neighbours j inside the support that take part
-(j not skipped, r > 0) and their kernel-gradient factor g_ij = dW/dr / r at
-pair_j/pair_g[offsets[i] : offsets[i] + pair_n[i]] (a loop of distance tests followed by a
-test-free loop over the compacted list measured slower: the second visit of x_j costs more
-than the branch it saves). The momentum pass of the same step reads both: no distance test,
-square root, division or kernel evaluation in its pair loop, and no entry outside the support.
-Positions do not change between the two passes, so the factor is the one the momentum pass
-would compute.
+Support list. The Verlet list holds every pair within support + skin (on the lattice at
+h = 1.2 dx, 62 entries a particle for 45.5 pairs within the support). The first pass of a step
+(deformation_stress_pass) tests each entry once and writes for particle i the neighbours j
+inside the support that take part (j not skipped, r > 0) at
+pair_j[offsets[i] : offsets[i] + pair_n[i]]; its sums, and those of the momentum pass, run over
+that list with no test. Pair loops with neither a branch nor a store are vectorised by LLVM
+(gathers, packed square roots and divisions); storing the kernel gradient for the momentum pass
+would stop that, and re-computing it measured faster than reading it back (and needs no
+memory).
 """
 from __future__ import annotations
 
@@ -33,8 +32,7 @@ from .physics.viscosity import monaghan_pi
 @njit(cache=True, parallel=True, fastmath=True)
 def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, skip,
                             sigma, eps_p, failed, mat, mode, dt,
-                            C_out, L_out, e_int, e_plastic, newly_failed,
-                            pair_j, pair_g, pair_n):
+                            C_out, L_out, e_int, e_plastic, newly_failed, pair_j, pair_n):
     """Per particle: correction matrix, velocity gradient, density, stress update, failure.
 
     M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij, C_i = M_i^{-T} (physics/gradient.py),
@@ -43,7 +41,7 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, ski
     V_i sigma:D dt in e_int and the plastic work in e_plastic (J). The density is advanced
     afterwards, in corrected_stress_pass, so that every particle here reads start-of-step
     volumes ``vol`` = m / rho (no dependence on the order of the threads). Writes the
-    support list (module docstring) in pair_j, pair_g, pair_n.
+    support list (module docstring) in pair_j, pair_n.
     """
     n = x.shape[0]
     inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
@@ -55,22 +53,27 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, ski
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
-            vi0 = v[i, 0]
-            vi1 = v[i, 1]
-            vi2 = v[i, 2]
+            # 1. the support list of i (distance tests only)
             for p in range(offsets[i], offsets[i + 1]):
                 j = indices[p]
                 d0 = xi0 - x[j, 0]
                 d1 = xi1 - x[j, 1]
                 d2 = xi2 - x[j, 2]
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
-                if r2 >= rs2 or r2 == 0.0 or skip[j]:
-                    continue
-                r = math.sqrt(r2)
+                if r2 < rs2 and r2 > 0.0 and not skip[j]:
+                    pair_j[k] = j
+                    k += 1
+            # 2. the sums over it: no test and no store, so that LLVM vectorises the loop
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            for p in range(offsets[i], k):
+                j = pair_j[p]
+                d0 = xi0 - x[j, 0]
+                d1 = xi1 - x[j, 1]
+                d2 = xi2 - x[j, 2]
+                r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                 gw = cg * shape_dw(r * inv_h, kind) / r
-                pair_j[k] = j
-                pair_g[k] = gw
-                k += 1
                 f = vol[j] * gw
                 g0 = f * d0
                 g1 = f * d1
@@ -127,8 +130,8 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def momentum_pass(x, v, mass, rho, vol, Q, P, h, offsets, pair_j, pair_g, pair_n, mat, alpha,
-                  beta, acc, visc_power):
+def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pair_n, mat,
+                  alpha, beta, acc, visc_power):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
     a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij ]
@@ -141,11 +144,12 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, offsets, pair_j, pair_g, pair_n
     The viscosity uses the plain kernel gradient:
     visc_power_i = 0.5 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0 (W) is always a dissipation.
     The pairs are the support list of this step (module docstring): a skipped particle has
-    none, and e_ij = g_ij (x_i - x_j). The artificial stress, when on, is added by
+    none. The artificial stress, when on, is added by
     artificial_stress_force_pass (a branch for it in this loop stops its vectorisation).
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
+    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
         s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
@@ -160,10 +164,12 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, offsets, pair_j, pair_g, pair_n
         rhoi = rho[i]
         for p in range(offsets[i], offsets[i] + pair_n[i]):
             j = pair_j[p]
-            fw = pair_g[p]
             d0 = xi0 - x[j, 0]
             d1 = xi1 - x[j, 1]
             d2 = xi2 - x[j, 2]
+            r2 = d0 * d0 + d1 * d1 + d2 * d2
+            r = math.sqrt(r2)
+            fw = cg * shape_dw(r * inv_h, kind) / r
             e0 = fw * d0
             e1 = fw * d1
             e2 = fw * d2
@@ -179,7 +185,6 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, offsets, pair_j, pair_g, pair_n
             u2 = vi2 - v[j, 2]
             vdx = u0 * d0 + u1 * d1 + u2 * d2
             if vdx < 0.0:
-                r2 = d0 * d0 + d1 * d1 + d2 * d2
                 f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
                 b0 -= f * e0
                 b1 -= f * e1
@@ -199,11 +204,11 @@ def artificial_stress_pass(sigma, rho, eps, R):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_g, pair_n, art_n,
-                                 w_dp, R, acc):
+def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_n, art_n, w_dp, R,
+                                 acc):
     """Adds Gray's artificial stress force to acc (after momentum_pass):
     a_i += sum_j m_j (R_i + R_j) f_ij^n e_ij, f_ij = W_ij / W(dp), over the support list."""
-    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
+    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     for i in prange(x.shape[0]):
         a0 = a1 = a2 = 0.0
         for p in range(offsets[i], offsets[i] + pair_n[i]):
@@ -211,11 +216,11 @@ def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_g,
             d0 = x[i, 0] - x[j, 0]
             d1 = x[i, 1] - x[j, 1]
             d2 = x[i, 2] - x[j, 2]
-            fw = pair_g[p]
+            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            fw = cg * shape_dw(r * inv_h, kind) / r
             e0 = fw * d0
             e1 = fw * d1
             e2 = fw * d2
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             f = mass[j] * (cw * shape_w(r * inv_h, kind) / w_dp) ** art_n
             a0 += f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
                        + (R[i, 0, 2] + R[j, 0, 2]) * e2)
