@@ -8,8 +8,8 @@ same neighbourhoods). Order per step (formulations/mls.py):
 
 1. ``mls_deformation_pass``: moment matrix M_i, M_i^{-1} (stored), velocity gradient L_i, stress
    update, failure, stress and plastic work; weights use start-of-step volumes ``vol0``;
-   it writes the step's support list (sph/support.py: neighbours within the support and W_ij),
-   which passes 3 and 4 read instead of the Verlet list (no distance test, no square root);
+   it writes the step's support list (sph/support.py: the neighbours within the support),
+   which passes 3 and 4 read instead of the Verlet list (no distance test);
 2. ``mls_density_pass``: rho_i <- rho_i exp(-tr(L_i) dt), V_i = m_i / rho_i;
 3. ``mls_stabilization_pass``: zero-energy-mode stabilisation (pair part and tensor T_i),
    Monaghan viscosity, Q_i = V_i sigma_i - T_i / 2, dissipation -> visc_power;
@@ -33,7 +33,7 @@ from .physics.viscosity import monaghan_pi
 def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip, ql,
                          sigma, eps_p, failed, mat, mode, dt,
                          Minv_out, status_out, L_out, e_int, e_plastic, newly_failed,
-                         pair_j, pair_w, pair_n):
+                         pair_j, pair_n):
     """Per particle i: moment matrix, its (regularised) inverse, velocity gradient, stress.
 
     With y_j = x_j - x_i, w_ij = V_j W(|y_j|, h) (V_j = vol0_j, start of step) and the self
@@ -45,7 +45,8 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
     work 0.5 dt V_i (sigma^n + sigma^{n+1}) : L_i -> e_int and the plastic work -> e_plastic
     (as in the symmetric formulation). The density is advanced afterwards (mls_density_pass).
     Writes the step's support list (sph/support.py): the neighbours j with |y_j| < support, j
-    not skipped, and W_ij in pair_w; the later passes of the step read it.
+    not skipped; the later passes of the step read it. The sums run over it with no test and
+    no store (W re-computed in every pass), so that LLVM vectorises them (sph/loops.py).
     """
     n = x.shape[0]
     inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
@@ -77,9 +78,7 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
                 y0 = x[j, 0] - xi0
                 y1 = x[j, 1] - xi1
                 y2 = x[j, 2] - xi2
-                wk = cw * shape_w(math.sqrt(y0 * y0 + y1 * y1 + y2 * y2) * inv_h, kind)
-                pair_w[p] = wk
-                w = vol0[j] * wk
+                w = vol0[j] * cw * shape_w(math.sqrt(y0 * y0 + y1 * y1 + y2 * y2) * inv_h, kind)
                 u0 = w * (v[j, 0] - vi0)
                 u1 = w * (v[j, 1] - vi1)
                 u2 = w * (v[j, 2] - vi2)
@@ -148,8 +147,7 @@ def mls_density_pass(L, mass, rho, dt, vol):
 
 @njit(cache=True, parallel=True, fastmath=True)
 def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets, pair_j,
-                           pair_w, pair_n, skip, mat, alpha, beta, stab_coef, Q_out, f_out,
-                           visc_power):
+                           pair_n, skip, mat, alpha, beta, stab_coef, Q_out, f_out, visc_power):
     """Per particle i: pair forces of the stabilisation and of the viscosity, the tensor
     Q_i = V_i sigma_i - T_i / 2 that the adjoint force contracts with grad psi, dissipation.
 
@@ -172,7 +170,8 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
+    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
+    tiny = 1e-12 * h
     for i in prange(n):
         f0 = 0.0
         f1 = 0.0
@@ -196,46 +195,47 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
                 d1 = x[j, 1] - xi1
                 d2 = x[j, 2] - xi2
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
+                r = math.sqrt(r2)
+                q = r * inv_h
                 u0 = v[j, 0] - vi0
                 u1 = v[j, 1] - vi1
                 u2 = v[j, 2] - vi2
-                if stab_coef > 0.0:
-                    eta = stabilization_eta(stab_coef, voli, vol[j], pair_w[p], r2, h)
-                    Lj = L[j]
-                    e0 = u0 - 0.5 * ((Li[0, 0] + Lj[0, 0]) * d0 + (Li[0, 1] + Lj[0, 1]) * d1
-                                     + (Li[0, 2] + Lj[0, 2]) * d2)
-                    e1 = u1 - 0.5 * ((Li[1, 0] + Lj[1, 0]) * d0 + (Li[1, 1] + Lj[1, 1]) * d1
-                                     + (Li[1, 2] + Lj[1, 2]) * d2)
-                    e2 = u2 - 0.5 * ((Li[2, 0] + Lj[2, 0]) * d0 + (Li[2, 1] + Lj[2, 1]) * d1
-                                     + (Li[2, 2] + Lj[2, 2]) * d2)
-                    g0 = eta * e0
-                    g1 = eta * e1
-                    g2 = eta * e2
-                    f0 += g0
-                    f1 += g1
-                    f2 += g2
-                    t00 += g0 * d0
-                    t01 += g0 * d1
-                    t02 += g0 * d2
-                    t10 += g1 * d0
-                    t11 += g1 * d1
-                    t12 += g1 * d2
-                    t20 += g2 * d0
-                    t21 += g2 * d1
-                    t22 += g2 * d2
-                    p_stab += g0 * e0 + g1 * e1 + g2 * e2
-                if r2 > 0.0:
-                    # Monaghan: x_i - x_j = -d, v_i - v_j = -u, grad_i W = fw (x_i - x_j)
-                    vdx = u0 * d0 + u1 * d1 + u2 * d2
-                    pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
-                    if pi_ij != 0.0:
-                        r = math.sqrt(r2)
-                        fw = cg * shape_dw(r * inv_h, kind) / r
-                        mpi = mass[j] * pi_ij * fw
-                        f0 += mass[i] * mpi * d0
-                        f1 += mass[i] * mpi * d1
-                        f2 += mass[i] * mpi * d2
-                        p_visc += mpi * vdx
+                # stabilisation (eta = 0 when stab_coef = 0)
+                eta = stabilization_eta(stab_coef, voli, vol[j], cw * shape_w(q, kind), r2, h)
+                Lj = L[j]
+                e0 = u0 - 0.5 * ((Li[0, 0] + Lj[0, 0]) * d0 + (Li[0, 1] + Lj[0, 1]) * d1
+                                 + (Li[0, 2] + Lj[0, 2]) * d2)
+                e1 = u1 - 0.5 * ((Li[1, 0] + Lj[1, 0]) * d0 + (Li[1, 1] + Lj[1, 1]) * d1
+                                 + (Li[1, 2] + Lj[1, 2]) * d2)
+                e2 = u2 - 0.5 * ((Li[2, 0] + Lj[2, 0]) * d0 + (Li[2, 1] + Lj[2, 1]) * d1
+                                 + (Li[2, 2] + Lj[2, 2]) * d2)
+                g0 = eta * e0
+                g1 = eta * e1
+                g2 = eta * e2
+                f0 += g0
+                f1 += g1
+                f2 += g2
+                t00 += g0 * d0
+                t01 += g0 * d1
+                t02 += g0 * d2
+                t10 += g1 * d0
+                t11 += g1 * d1
+                t12 += g1 * d2
+                t20 += g2 * d0
+                t21 += g2 * d1
+                t22 += g2 * d2
+                p_stab += g0 * e0 + g1 * e1 + g2 * e2
+                # Monaghan: x_i - x_j = -d, v_i - v_j = -u, grad_i W = fw (x_i - x_j); no
+                # branch (vectorised loop): Pi = 0 for receding pairs, r floored for a
+                # coincident pair (d = 0: no force)
+                vdx = u0 * d0 + u1 * d1 + u2 * d2
+                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                rr = max(r, tiny)
+                mpi = mass[j] * pi_ij * cg * shape_dw(q, kind) / rr
+                f0 += mass[i] * mpi * d0
+                f1 += mass[i] * mpi * d1
+                f2 += mass[i] * mpi * d2
+                p_visc += mpi * vdx
             s = sigma[i]
             Q = Q_out[i]
             Q[0, 0] = voli * s[0, 0] - 0.5 * t00
@@ -258,8 +258,7 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_w, pair_n, skip,
-                   acc):
+def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_n, skip, acc):
     """Adjoint (Galerkin) internal force, gather form, plus the pair forces already in acc:
 
         f_i = -sum_{k in N(i) + {i}} Q_k grad psi_i(x_k),   Q_k = V_k sigma_k - T_k / 2,
@@ -273,7 +272,7 @@ def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_w
     sum_i f_i . v_i = -sum_k V_k sigma_k : L_k - sum visc. a_i = f_i / m_i.
     """
     n = x.shape[0]
-    _, _, cw, _ = kernel_constants(h, kind, dim)
+    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     w0 = shape_w(0.0, kind)
     for i in prange(n):
         if skip[i]:
@@ -298,7 +297,7 @@ def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_w
             y0 = xi0 - x[k, 0]
             y1 = xi1 - x[k, 1]
             y2 = xi2 - x[k, 2]
-            w = vol0[i] * pair_w[p]
+            w = wi * shape_w(math.sqrt(y0 * y0 + y1 * y1 + y2 * y2) * inv_h, kind)
             g0, g1, g2 = shape_gradient(Minv[k], y0, y1, y2, w)
             Qk = Q[k]
             f0 -= Qk[0, 0] * g0 + Qk[0, 1] * g1 + Qk[0, 2] * g2

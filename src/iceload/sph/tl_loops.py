@@ -32,7 +32,7 @@ from .physics.viscosity import monaghan_pi
 def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, skip,
                         sigma, eps_p, failed, mat, mode, dt, j_min, j_max,
                         C_out, F_out, Fd_out, L_out, Q_out, rho, vol, cut, e_int, e_plastic,
-                        newly_failed):
+                        newly_failed, pair_j, pair_n):
     """Per particle i (not skipped), over its active reference bonds j:
 
     M_i  = sum_j V0_j (X_j - X_i) (x) g_ij,       C_i = M_i^{-T}  (physics/gradient.py;
@@ -55,6 +55,9 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
     last value. Fd_out holds dF (zero for skipped and invalid particles): since F is linear in
     the positions and the leapfrog drift is x^{n+1} = x^n + dt v^{n+1/2}, F^n = F^{n+1} - dt dF
     exactly (used by the hourglass energy bookkeeping of tl_force_pass).
+    Writes the step's active bonds of i (j not skipped, 0 < r0 < support) at
+    pair_j[offsets[i] : offsets[i] + pair_n[i]] (sph/support.py), which tl_force_pass reads:
+    both pair loops are then free of tests (vectorised, sph/loops.py).
     """
     n = X.shape[0]
     inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
@@ -64,6 +67,7 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
         Q = Q_out[i]
         Fd = Fd_out[i]
         if skip[i]:
+            pair_n[i] = 0
             for a in range(3):
                 for b in range(3):
                     C[a, b] = 1.0 if a == b else 0.0
@@ -74,7 +78,6 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
         m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
         u00 = u01 = u02 = u10 = u11 = u12 = u20 = u21 = u22 = 0.0
         w00 = w01 = w02 = w10 = w11 = w12 = w20 = w21 = w22 = 0.0
-        count = 0
         Xi0 = X[i, 0]
         Xi1 = X[i, 1]
         Xi2 = X[i, 2]
@@ -84,18 +87,24 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
         vi0 = v[i, 0]
         vi1 = v[i, 1]
         vi2 = v[i, 2]
+        k = offsets[i]
         for p in range(offsets[i], offsets[i + 1]):
             j = indices[p]
-            if skip[j]:
-                continue
             d0 = Xi0 - X[j, 0]
             d1 = Xi1 - X[j, 1]
             d2 = Xi2 - X[j, 2]
             r2 = d0 * d0 + d1 * d1 + d2 * d2
-            if r2 >= rs2 or r2 == 0.0:
-                continue
-            count += 1
-            r0 = math.sqrt(r2)
+            if r2 < rs2 and r2 > 0.0 and not skip[j]:
+                pair_j[k] = j
+                k += 1
+        count = k - offsets[i]
+        pair_n[i] = count
+        for p in range(offsets[i], k):
+            j = pair_j[p]
+            d0 = Xi0 - X[j, 0]
+            d1 = Xi1 - X[j, 1]
+            d2 = Xi2 - X[j, 2]
+            r0 = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             f = mass[j] / rho0 * cg * shape_dw(r0 * inv_h, kind) / r0
             g0 = f * d0
             g1 = f * d1
@@ -226,9 +235,9 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, indices, skip, cut,
+def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, pair_j, pair_n, skip, cut,
                   failed, mode, Q, F, Fd, mat, alpha, beta, stab, E, dt,
-                  acc, visc_power, hg_power, hg_work):
+                  acc, visc_power, hg_power, hg_work, hg_on):
     """Per particle i (not skipped), over its active reference bonds j:
 
     stress (adjoint of dF in tl_deformation_pass, from the internal power
@@ -258,10 +267,18 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, indices, skip
         a_i += -sum_j m_j Pi_ij e_ij,   visc_power_i = 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0
 
     (central, antisymmetric; v_ij = v_i - v_j).
+
+    The bonds are the step's active ones (tl_deformation_pass); the loop has no branch (the
+    hourglass condition is the factor hg_on_i hg_on_j, hg_on = 1.0 for a particle neither cut
+    nor failed (unless KEEP), filled here first), so that LLVM vectorises it. A current pair distance below
+    1e-12 h (coincident particles) is floored there: its viscous term is zero anyway
+    (v_ij . dx = 0).
     """
     n = X.shape[0]
     c0 = mat[MAT_C]
-    inv_h, cg, cw, rs2 = kernel_constants(h, kind, dim)
+    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
+    for i in prange(n):
+        hg_on[i] = 1.0 if stab > 0.0 and not cut[i] and (mode == KEEP or not failed[i]) else 0.0
     for i in prange(n):
         a0 = 0.0
         a1 = 0.0
@@ -291,18 +308,14 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, indices, skip
             qi20 = Q[i, 2, 0]
             qi21 = Q[i, 2, 1]
             qi22 = Q[i, 2, 2]
-            hg_i = stab > 0.0 and not cut[i] and (mode == KEEP or not failed[i])
-            for p in range(offsets[i], offsets[i + 1]):
-                j = indices[p]
-                if skip[j]:
-                    continue
+            hg_i = hg_on[i]
+            tiny = 1e-24 * h * h
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
                 d0 = Xi0 - X[j, 0]
                 d1 = Xi1 - X[j, 1]
                 d2 = Xi2 - X[j, 2]
-                r02 = d0 * d0 + d1 * d1 + d2 * d2
-                if r02 >= rs2 or r02 == 0.0:
-                    continue
-                r0 = math.sqrt(r02)
+                r0 = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                 q0 = r0 * inv_h
                 dw = cg * shape_dw(q0, kind)
                 mj = mass[j]
@@ -325,42 +338,41 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, indices, skip
                 u0 = vi0 - v[j, 0]
                 u1 = vi1 - v[j, 1]
                 u2 = vi2 - v[j, 2]
-                r2 = x0 * x0 + x1 * x1 + x2 * x2
-                if r2 > 0.0:
-                    vdx = u0 * x0 + u1 * x1 + u2 * x2
-                    pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
-                    if pi_ij != 0.0:
-                        fv = dw / math.sqrt(r2)
-                        a0 -= mj * pi_ij * fv * x0
-                        a1 -= mj * pi_ij * fv * x1
-                        a2 -= mj * pi_ij * fv * x2
-                        pv += mj * pi_ij * fv * vdx
-                if hg_i and not cut[j] and (mode == KEEP or not failed[j]):
-                    # eps = dx - Fbar d  (dx = x_i - x_j = -(x_j - x_i), d = X_i - X_j)
-                    ep0 = x0 - 0.5 * ((F[i, 0, 0] + F[j, 0, 0]) * d0
-                                      + (F[i, 0, 1] + F[j, 0, 1]) * d1
-                                      + (F[i, 0, 2] + F[j, 0, 2]) * d2)
-                    ep1 = x1 - 0.5 * ((F[i, 1, 0] + F[j, 1, 0]) * d0
-                                      + (F[i, 1, 1] + F[j, 1, 1]) * d1
-                                      + (F[i, 1, 2] + F[j, 1, 2]) * d2)
-                    ep2 = x2 - 0.5 * ((F[i, 2, 0] + F[j, 2, 0]) * d0
-                                      + (F[i, 2, 1] + F[j, 2, 1]) * d1
-                                      + (F[i, 2, 2] + F[j, 2, 2]) * d2)
-                    kap = hourglass_coefficient(stab, E, v0i, v0j, cw * shape_w(q0, kind), r0)
-                    a0 -= kap * inv_mi * ep0
-                    a1 -= kap * inv_mi * ep1
-                    a2 -= kap * inv_mi * ep2
-                    # mid-step error eps - dt/2 deps, deps = (v_i - v_j) - 1/2 (dF_i + dF_j) d
-                    h0 = ep0 - 0.5 * dt * (u0 - 0.5 * (
-                        (Fd[i, 0, 0] + Fd[j, 0, 0]) * d0 + (Fd[i, 0, 1] + Fd[j, 0, 1]) * d1
-                        + (Fd[i, 0, 2] + Fd[j, 0, 2]) * d2))
-                    h1 = ep1 - 0.5 * dt * (u1 - 0.5 * (
-                        (Fd[i, 1, 0] + Fd[j, 1, 0]) * d0 + (Fd[i, 1, 1] + Fd[j, 1, 1]) * d1
-                        + (Fd[i, 1, 2] + Fd[j, 1, 2]) * d2))
-                    h2 = ep2 - 0.5 * dt * (u2 - 0.5 * (
-                        (Fd[i, 2, 0] + Fd[j, 2, 0]) * d0 + (Fd[i, 2, 1] + Fd[j, 2, 1]) * d1
-                        + (Fd[i, 2, 2] + Fd[j, 2, 2]) * d2))
-                    ph += kap * (h0 * u0 + h1 * u1 + h2 * u2)
+                r2 = max(x0 * x0 + x1 * x1 + x2 * x2, tiny)
+                vdx = u0 * x0 + u1 * x1 + u2 * x2
+                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                fv = mj * pi_ij * dw / math.sqrt(r2)
+                a0 -= fv * x0
+                a1 -= fv * x1
+                a2 -= fv * x2
+                pv += fv * vdx
+                # hourglass, on bonds whose ends are not cut and not failed (unless KEEP)
+                # eps = dx - Fbar d  (dx = x_i - x_j = -(x_j - x_i), d = X_i - X_j)
+                ep0 = x0 - 0.5 * ((F[i, 0, 0] + F[j, 0, 0]) * d0
+                                  + (F[i, 0, 1] + F[j, 0, 1]) * d1
+                                  + (F[i, 0, 2] + F[j, 0, 2]) * d2)
+                ep1 = x1 - 0.5 * ((F[i, 1, 0] + F[j, 1, 0]) * d0
+                                  + (F[i, 1, 1] + F[j, 1, 1]) * d1
+                                  + (F[i, 1, 2] + F[j, 1, 2]) * d2)
+                ep2 = x2 - 0.5 * ((F[i, 2, 0] + F[j, 2, 0]) * d0
+                                  + (F[i, 2, 1] + F[j, 2, 1]) * d1
+                                  + (F[i, 2, 2] + F[j, 2, 2]) * d2)
+                kap = hg_i * hg_on[j] * hourglass_coefficient(stab, E, v0i, v0j, cw * shape_w(q0, kind),
+                                                 r0)
+                a0 -= kap * inv_mi * ep0
+                a1 -= kap * inv_mi * ep1
+                a2 -= kap * inv_mi * ep2
+                # mid-step error eps - dt/2 deps, deps = (v_i - v_j) - 1/2 (dF_i + dF_j) d
+                h0 = ep0 - 0.5 * dt * (u0 - 0.5 * (
+                    (Fd[i, 0, 0] + Fd[j, 0, 0]) * d0 + (Fd[i, 0, 1] + Fd[j, 0, 1]) * d1
+                    + (Fd[i, 0, 2] + Fd[j, 0, 2]) * d2))
+                h1 = ep1 - 0.5 * dt * (u1 - 0.5 * (
+                    (Fd[i, 1, 0] + Fd[j, 1, 0]) * d0 + (Fd[i, 1, 1] + Fd[j, 1, 1]) * d1
+                    + (Fd[i, 1, 2] + Fd[j, 1, 2]) * d2))
+                h2 = ep2 - 0.5 * dt * (u2 - 0.5 * (
+                    (Fd[i, 2, 0] + Fd[j, 2, 0]) * d0 + (Fd[i, 2, 1] + Fd[j, 2, 1]) * d1
+                    + (Fd[i, 2, 2] + Fd[j, 2, 2]) * d2))
+                ph += kap * (h0 * u0 + h1 * u1 + h2 * u2)
         acc[i, 0] = a0
         acc[i, 1] = a1
         acc[i, 2] = a2

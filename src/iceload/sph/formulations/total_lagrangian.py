@@ -64,6 +64,7 @@ import numpy as np
 from ...constitutive.failure import REMOVE
 from ...neighbors.verlet import VerletSearch
 from ..physics.total_lagrangian import youngs_modulus
+from ..support import SupportList
 from ..tl_loops import tl_deformation_pass, tl_force_pass
 
 J_MIN = 0.1
@@ -86,11 +87,13 @@ class TotalLagrangian:
         self.stabilization = float(stabilization)
         self.reference = np.ascontiguousarray(model.position0, dtype=np.float64)
         self.bonds = VerletSearch(model.support, 0.0).allocate(self.reference)
+        self.support = SupportList(model.num_particles)   # the step's active bonds
         self.youngs_modulus = youngs_modulus(model.material.bulk_modulus,
                                              model.material.shear_modulus)
         n = model.num_particles
         self._skip = np.zeros(n, dtype=np.uint8)
         self._hg_power = np.zeros(n)
+        self._hg_on = np.zeros(n)
 
     def allocate(self, state) -> None:
         """state.extra: deformation_gradient F (N,3,3), deformation_rate dF (N,3,3),
@@ -135,6 +138,7 @@ class TotalLagrangian:
         ex = state.extra
         skip = self.skip_mask(state)
         b = self.bonds
+        pair_j, pair_n = self.support.arrays(b)
         tl_deformation_pass(self.reference, state.position, state.velocity, m.mass,
                             m.density0, m.h, m.kernel, m.dim, b.offsets, b.indices, skip,
                             state.stress, state.plastic_strain, state.failed,
@@ -143,11 +147,11 @@ class TotalLagrangian:
                             ex["deformation_rate"], state.velocity_gradient,
                             state.corrected_stress, state.density, state.volume,
                             ex["tl_cut"], state.stress_work, state.plastic_work,
-                            state.newly_failed)
+                            state.newly_failed, pair_j, pair_n)
         tl_force_pass(self.reference, state.position, state.velocity, m.mass, m.density0,
-                      state.density, m.h, m.kernel, m.dim, b.offsets, b.indices, skip,
+                      state.density, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
                       ex["tl_cut"], state.failed, m.failed_mode, state.corrected_stress,
                       ex["deformation_gradient"], ex["deformation_rate"], m.material_table,
                       m.viscosity_alpha, m.viscosity_beta, self.stabilization,
                       self.youngs_modulus, dt, state.acceleration, state.visc_power, self._hg_power,
-                      ex["hourglass_work"])
+                      ex["hourglass_work"], self._hg_on)
