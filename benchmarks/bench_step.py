@@ -62,9 +62,10 @@ def time_steps(solver, state, control, dt, steps):
 def profile(model, state, control, form, solver, dt, steps):
     """Seconds per step of each pass, measured by calling the passes one by one."""
     from iceload.sph import loops
+    from iceload.sph.support import fill_support_list
     skip = form.skip_mask(state)
     nl = solver.nlist
-    pj, _, pn = form.support.arrays(nl)
+    pj, pn = form.support.update(state.position, nl, skip)
     m = model
     out = {}
 
@@ -76,9 +77,9 @@ def profile(model, state, control, form, solver, dt, steps):
 
     clock("deformation+stress", lambda: loops.deformation_stress_pass(
         state.position, state.velocity, m.mass, state.volume, m.h, m.kernel, m.dim,
-        nl.offsets, nl.indices, skip, state.stress, state.plastic_strain, state.failed,
+        nl.offsets, pj, pn, skip, state.stress, state.plastic_strain, state.failed,
         m.material_table, m.failed_mode, dt, state.correction, state.velocity_gradient,
-        state.stress_work, state.plastic_work, state.newly_failed, pj, pn))
+        state.stress_work, state.plastic_work, state.newly_failed))
     clock("corrected stress", lambda: loops.corrected_stress_pass(
         state.stress, state.correction, state.velocity_gradient, m.mass, state.density, 0.0,
         state.corrected_stress, state.volume, form.volume_stress))
@@ -91,6 +92,8 @@ def profile(model, state, control, form, solver, dt, steps):
     clock("contact (SDF grid, ring)", grid_contact(model, state, dt))
     clock("kick x2 + drift", lambda: (solver._kick(state, control, 0.5 * dt, True),
                                       solver._kick(state, control, 0.5 * dt, False)))
+    clock("support list fill", lambda: fill_support_list(
+        state.position, nl.offsets, nl.indices, skip, form.support.radius, True, pj, pn))
     clock("neighbor rebuild", lambda: solver.search.allocate(state.position))
     return out
 
@@ -146,7 +149,7 @@ def main():
         prof = profile(*ref, steps=max(20, args.steps // 4))
         sph = prof["deformation+stress"] + prof["corrected stress"] + prof["momentum"]
         print("\nprofile of one step, 60x60x5 lattice, as a share of the SPH passes "
-              "(neighbor rebuild per build):")
+              "(support list fill and neighbor rebuild: per build):")
         for k, v in prof.items():
             print(f"  {k:26s} {v * 1e3:8.3f} ms  {100 * v / sph:6.1f} %")
 

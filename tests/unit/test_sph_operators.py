@@ -357,3 +357,43 @@ def test_artificial_stress_force_conserves_momentum_and_acts():
     state0.velocity[:] = state.velocity
     form0.internal_acceleration(state0, solver0.nlist, 0.0)
     assert np.abs(with_art - state0.acceleration).max() > 1e-6 * np.abs(with_art).max()
+
+
+@pytest.mark.parametrize("name", ("symmetric", "mls"))
+def test_support_list_kept_between_steps_gives_the_fresh_sums(name):
+    """The support list (sph/support.py) is kept while every particle moved less than half its
+    skin: the accelerations from the kept list equal those from a list built on the spot
+    (the pairs it holds beyond the support add zero); a larger move or a removed particle
+    rebuilds it."""
+    from iceload.sph.formulations import make_formulation
+    model, state, form, solver, rng = make_block(
+        3, "cubic" if name == "symmetric" else "quartic", seed=11,
+        extra={"method.failed_particles": "remove"})
+    form = make_formulation(name, model)
+    form.allocate(state)
+    n = model.num_particles
+    state.stress[:] = random_stress(rng, n, 3)
+    state.velocity[:] = rng.normal(size=(n, 3))
+    form.internal_acceleration(state, solver.nlist, 0.0)
+    builds = form.support.builds
+    half = 0.5 * form.support.skin
+    step = rng.normal(size=(n, 3))
+    state.position += 0.8 * half * step / np.linalg.norm(step, axis=1).max()
+    form.internal_acceleration(state, solver.nlist, 0.0)
+    assert form.support.builds == builds                   # kept
+    kept = state.acceleration.copy()
+    fresh = make_formulation(name, model)
+    fresh.allocate(state)
+    fresh.internal_acceleration(state, solver.nlist, 0.0)
+    np.testing.assert_allclose(kept, state.acceleration, rtol=0,
+                               atol=1e-12 * np.abs(kept).max())
+    state.position[0] += 1.5 * half                          # one particle moves far enough
+    form.internal_acceleration(state, solver.nlist, 0.0)
+    assert form.support.builds == builds + 1
+    state.failed[5] = 1                                       # removed from the sums
+    form.internal_acceleration(state, solver.nlist, 0.0)
+    assert form.support.builds == builds + 2
+    assert form.support.pair_n[5] == 0
+    j5 = [form.support.pair_j[solver.nlist.offsets[i]:solver.nlist.offsets[i]
+                              + form.support.pair_n[i]] for i in range(n)]
+    assert not any((js == 5).any() for js in j5)

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 from numba import njit, prange
 
@@ -65,14 +67,15 @@ def _pairs(x, radius, origin, dims, cell_size, cell_start, cell_particles, offse
 
 @njit(cache=True, parallel=True)
 def max_displacement(x, x_ref):
+    """max_i |x_i - x_ref_i| (a prange max-reduction: no allocation in the time loop)."""
     n = x.shape[0]
-    d2 = np.zeros(n)
+    d2max = 0.0
     for i in prange(n):
         a = x[i, 0] - x_ref[i, 0]
         b = x[i, 1] - x_ref[i, 1]
         c = x[i, 2] - x_ref[i, 2]
-        d2[i] = a * a + b * b + c * c
-    return np.sqrt(d2.max()) if n else 0.0
+        d2max = max(d2max, a * a + b * b + c * c)
+    return math.sqrt(d2max)
 
 
 def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:

@@ -5,15 +5,13 @@ Drivers own ``prange`` and the neighbor traversal; physics comes from pure funct
 results do not depend on thread scheduling. ``skip`` marks particles that left the sums
 (failed particles in the ``remove`` mode).
 
-Support list. The Verlet list holds every pair within support + skin (on the lattice at
-h = 1.2 dx, 62 entries a particle for 45.5 pairs within the support). The first pass of a step
-(deformation_stress_pass) tests each entry once and writes for particle i the neighbours j
-inside the support that take part (j not skipped, r > 0) at
-pair_j[offsets[i] : offsets[i] + pair_n[i]]; its sums, and those of the momentum pass, run over
-that list with no test. Pair loops with neither a branch nor a store are vectorised by LLVM
-(gathers, packed square roots and divisions); storing the kernel gradient for the momentum pass
-would stop that, and re-computing it measured faster than reading it back (and needs no
-memory).
+Support list. The pair sums run over the support list (sph/support.py): the neighbours
+within the support plus a thin inner skin, kept between steps, so that the pair loops have no
+distance test. Pair loops with neither a branch nor a store are vectorised by LLVM (gathers,
+packed square roots and divisions); storing the kernel gradient for the momentum pass would
+stop that, and re-computing it measured faster than reading it back (and needs no memory).
+A pair that came to coincide after the list was built (r = 0) gets r floored at 1e-12 h: its
+x_i - x_j = 0, so it adds nothing.
 """
 from __future__ import annotations
 
@@ -30,9 +28,9 @@ from .physics.viscosity import monaghan_pi
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, skip,
+def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, pair_j, pair_n, skip,
                             sigma, eps_p, failed, mat, mode, dt,
-                            C_out, L_out, e_int, e_plastic, newly_failed, pair_j, pair_n):
+                            C_out, L_out, e_int, e_plastic, newly_failed):
     """Per particle: correction matrix, velocity gradient, density, stress update, failure.
 
     M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij, C_i = M_i^{-T} (physics/gradient.py),
@@ -40,39 +38,28 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, ski
     sigma_i from constitutive/ice.update_ice_stress. Accumulates the stress work
     V_i sigma:D dt in e_int and the plastic work in e_plastic (J). The density is advanced
     afterwards, in corrected_stress_pass, so that every particle here reads start-of-step
-    volumes ``vol`` = m / rho (no dependence on the order of the threads). Writes the
-    support list (module docstring) in pair_j, pair_n.
+    volumes ``vol`` = m / rho (no dependence on the order of the threads). The sums run over
+    the support list (pair_j, pair_n: sph/support.py).
     """
     n = x.shape[0]
-    inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
+    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
+    tiny = 1e-12 * h
     for i in prange(n):
         m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
         l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
-        k = offsets[i]
         if not skip[i]:
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
-            # 1. the support list of i (distance tests only)
-            for p in range(offsets[i], offsets[i + 1]):
-                j = indices[p]
-                d0 = xi0 - x[j, 0]
-                d1 = xi1 - x[j, 1]
-                d2 = xi2 - x[j, 2]
-                r2 = d0 * d0 + d1 * d1 + d2 * d2
-                if r2 < rs2 and r2 > 0.0 and not skip[j]:
-                    pair_j[k] = j
-                    k += 1
-            # 2. the sums over it: no test and no store, so that LLVM vectorises the loop
             vi0 = v[i, 0]
             vi1 = v[i, 1]
             vi2 = v[i, 2]
-            for p in range(offsets[i], k):
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
                 d0 = xi0 - x[j, 0]
                 d1 = xi1 - x[j, 1]
                 d2 = xi2 - x[j, 2]
-                r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+                r = max(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), tiny)
                 gw = cg * shape_dw(r * inv_h, kind) / r
                 f = vol[j] * gw
                 g0 = f * d0
@@ -99,7 +86,6 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, indices, ski
                 l20 += u2 * g0
                 l21 += u2 * g1
                 l22 += u2 * g2
-        pair_n[i] = k - offsets[i]
         C = C_out[i]
         invert_correction(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim, C)
         # L = Lraw C^T  (L_ab = sum_c Lraw_ac C_bc)
@@ -150,6 +136,7 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
     n = x.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, _, _ = kernel_constants(h, kind, dim)
+    tiny = 1e-12 * h
     for i in prange(n):
         s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
@@ -168,7 +155,7 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
             d1 = xi1 - x[j, 1]
             d2 = xi2 - x[j, 2]
             r2 = d0 * d0 + d1 * d1 + d2 * d2
-            r = math.sqrt(r2)
+            r = max(math.sqrt(r2), tiny)
             fw = cg * shape_dw(r * inv_h, kind) / r
             e0 = fw * d0
             e1 = fw * d1
@@ -216,7 +203,7 @@ def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_n,
             d0 = x[i, 0] - x[j, 0]
             d1 = x[i, 1] - x[j, 1]
             d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+            r = max(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), 1e-12 * h)
             fw = cg * shape_dw(r * inv_h, kind) / r
             e0 = fw * d0
             e1 = fw * d1

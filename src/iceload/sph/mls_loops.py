@@ -8,8 +8,8 @@ same neighbourhoods). Order per step (formulations/mls.py):
 
 1. ``mls_deformation_pass``: moment matrix M_i, M_i^{-1} (stored), velocity gradient L_i, stress
    update, failure, stress and plastic work; weights use start-of-step volumes ``vol0``;
-   it writes the step's support list (sph/support.py: the neighbours within the support),
-   which passes 3 and 4 read instead of the Verlet list (no distance test);
+   all pair passes run over the support list (sph/support.py) instead of the Verlet list
+   (no distance test);
 2. ``mls_density_pass``: rho_i <- rho_i exp(-tr(L_i) dt), V_i = m_i / rho_i;
 3. ``mls_stabilization_pass``: zero-energy-mode stabilisation (pair part and tensor T_i),
    Monaghan viscosity, Q_i = V_i sigma_i - T_i / 2, dissipation -> visc_power;
@@ -30,10 +30,9 @@ from .physics.viscosity import monaghan_pi
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip, ql,
+def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, pair_j, pair_n, skip, ql,
                          sigma, eps_p, failed, mat, mode, dt,
-                         Minv_out, status_out, L_out, e_int, e_plastic, newly_failed,
-                         pair_j, pair_n):
+                         Minv_out, status_out, L_out, e_int, e_plastic, newly_failed):
     """Per particle i: moment matrix, its (regularised) inverse, velocity gradient, stress.
 
     With y_j = x_j - x_i, w_ij = V_j W(|y_j|, h) (V_j = vol0_j, start of step) and the self
@@ -44,12 +43,12 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
     u_j = v_j - v_i (the self term has u = 0). Then sigma_i from update_ice_stress; the stress
     work 0.5 dt V_i (sigma^n + sigma^{n+1}) : L_i -> e_int and the plastic work -> e_plastic
     (as in the symmetric formulation). The density is advanced afterwards (mls_density_pass).
-    Writes the step's support list (sph/support.py): the neighbours j with |y_j| < support, j
-    not skipped; the later passes of the step read it. The sums run over it with no test and
-    no store (W re-computed in every pass), so that LLVM vectorises them (sph/loops.py).
+    The sums run over the support list (sph/support.py: j not skipped, within the support
+    plus a thin skin, where W = 0) with no test and no store (W re-computed in every pass), so
+    that LLVM vectorises them (sph/loops.py).
     """
     n = x.shape[0]
-    inv_h, _, cw, rs2 = kernel_constants(h, kind, dim)
+    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     w0 = cw * shape_w(0.0, kind)
     for i in prange(n):
         m0 = vol0[i] * w0
@@ -57,23 +56,14 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
         q00 = q01 = q02 = q11 = q12 = q22 = 0.0
         su0 = su1 = su2 = 0.0
         t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
-        k = offsets[i]
         if not skip[i]:
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
-            for p in range(offsets[i], offsets[i + 1]):
-                j = indices[p]
-                y0 = x[j, 0] - xi0
-                y1 = x[j, 1] - xi1
-                y2 = x[j, 2] - xi2
-                if y0 * y0 + y1 * y1 + y2 * y2 < rs2 and not skip[j]:
-                    pair_j[k] = j
-                    k += 1
             vi0 = v[i, 0]
             vi1 = v[i, 1]
             vi2 = v[i, 2]
-            for p in range(offsets[i], k):
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
                 y0 = x[j, 0] - xi0
                 y1 = x[j, 1] - xi1
@@ -107,7 +97,6 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, indices, skip,
                 t20 += u2 * y0
                 t21 += u2 * y1
                 t22 += u2 * y2
-        pair_n[i] = k - offsets[i]
         Mi = Minv_out[i]
         status_out[i] = mls_inverse(m0, m1x, m1y, m1z, q00, q01, q02, q11, q12, q22, dim, ql,
                                     Mi)

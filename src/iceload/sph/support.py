@@ -1,28 +1,89 @@
-"""Buffers of the per-step support list (sph/loops.py docstring), owned by a formulation.
+"""The support list: the neighbour pairs the SPH sums of a step run over, kept between steps.
 
-The first pair pass of a step writes, for each particle i, the neighbours inside the kernel
-support at pair_j[offsets[i] : offsets[i] + pair_n[i]] (offsets: the Verlet list's); the later
-pair passes of the step read them instead of re-testing every Verlet entry. One int32 slot per
-Verlet entry; the buffer grows with 25 % headroom when a rebuilt list outgrows it, so a rebuild
-rarely allocates.
+The Verlet list (neighbors/verlet.py, radius support + skin, skin 0.2 h by default) is the
+outer list; this is an inner one, built from it with the radius support + SUPPORT_SKIN h:
+for particle i, the neighbours j within that radius that take part (j not skipped; for the
+updated-Lagrangian forms also r > 0) at pair_j[offsets[i] : offsets[i] + pair_n[i]] (offsets:
+the Verlet list's; one int32 slot per Verlet entry). It is rebuilt only when the Verlet list
+was rebuilt, when the skip mask changed (a particle failed in the ``remove`` mode or a TL bond
+was cut), or when some particle moved more than SUPPORT_SKIN h / 2 since its last build: no
+pair closer than the support can then be missing. Pairs in the list beyond the support add
+exactly zero (W and dW/dr vanish there), so the sums do not depend on when it was built.
+
+Why: with the list the pair loops need no distance test, and a loop with neither a branch nor
+a store is vectorised by LLVM (gathers, packed square roots and divisions; sph/loops.py).
+The test-and-compact fill is itself a branchy scalar loop over the Verlet list, which costs
+about a third of a step: done every step it was 15-20 % of the symmetric step time.
 """
 from __future__ import annotations
 
 import numpy as np
+from numba import njit, prange
+
+from ..neighbors.verlet import max_displacement
+
+SUPPORT_SKIN = 0.02        # fraction of h: about 6 % more pairs than the support holds
+
+
+@njit(cache=True, parallel=True)
+def fill_support_list(x, offsets, indices, skip, radius, positive, pair_j, pair_n):
+    """pair_j/pair_n of every particle i: the Verlet entries j with |x_i - x_j| < radius, j not
+    skipped (and r > 0 if ``positive``); none for a skipped i."""
+    r2max = radius * radius
+    for i in prange(x.shape[0]):
+        k = offsets[i]
+        if not skip[i]:
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            for p in range(offsets[i], offsets[i + 1]):
+                j = indices[p]
+                d0 = xi0 - x[j, 0]
+                d1 = xi1 - x[j, 1]
+                d2 = xi2 - x[j, 2]
+                r2 = d0 * d0 + d1 * d1 + d2 * d2
+                if r2 < r2max and not skip[j] and (r2 > 0.0 or not positive):
+                    pair_j[k] = j
+                    k += 1
+        pair_n[i] = k - offsets[i]
 
 
 class SupportList:
-    def __init__(self, num_particles: int):
+    """Owned by a formulation; ``update`` returns (pair_j, pair_n) valid for this step.
+
+    ``radius``: the support plus the inner skin (m); ``moving`` False for a list over fixed
+    (reference) positions, rebuilt only when the skip mask changes (TL bonds); ``positive``:
+    leave out coincident pairs (r = 0)."""
+
+    def __init__(self, num_particles: int, support: float, h: float, moving: bool = True,
+                 positive: bool = True):
+        self.skin = SUPPORT_SKIN * h if moving else 0.0
+        self.radius = support + self.skin
+        self.moving = moving
+        self.positive = positive
         self.pair_n = np.zeros(num_particles, dtype=np.int64)
         self.pair_j = np.empty(0, dtype=np.int32)
+        self.reference_position = np.zeros((num_particles, 3))
+        self.builds = 0
+        self._indices = None          # the Verlet list's index array of the last build
+        self._skipped = -1            # skipped particles at the last build
 
-    def arrays(self, nlist):
-        """(pair_j, pair_n) with room for every entry of ``nlist``."""
-        need = nlist.indices.shape[0]
-        if self.pair_j.shape[0] < need:
-            self.pair_j = np.empty(int(need * 1.25) + 16, dtype=np.int32)
+    def update(self, x, nlist, skip):
+        skipped = int(skip.sum())
+        if (nlist.indices is not self._indices or skipped != self._skipped
+                or (self.moving and max_displacement(x, self.reference_position)
+                    > 0.5 * self.skin)):
+            need = nlist.indices.shape[0]
+            if self.pair_j.shape[0] < need:
+                self.pair_j = np.empty(int(need * 1.25) + 16, dtype=np.int32)
+            fill_support_list(x, nlist.offsets, nlist.indices, skip, self.radius,
+                              self.positive, self.pair_j, self.pair_n)
+            self.reference_position[:] = x
+            self._indices = nlist.indices
+            self._skipped = skipped
+            self.builds += 1
         return self.pair_j, self.pair_n
 
     @property
     def nbytes(self) -> int:
-        return self.pair_n.nbytes + self.pair_j.nbytes
+        return self.pair_n.nbytes + self.pair_j.nbytes + self.reference_position.nbytes

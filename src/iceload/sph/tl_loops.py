@@ -29,10 +29,10 @@ from .physics.viscosity import monaghan_pi
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, skip,
+def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair_n, skip,
                         sigma, eps_p, failed, mat, mode, dt, j_min, j_max,
                         C_out, F_out, Fd_out, L_out, Q_out, rho, vol, cut, e_int, e_plastic,
-                        newly_failed, pair_j, pair_n):
+                        newly_failed):
     """Per particle i (not skipped), over its active reference bonds j:
 
     M_i  = sum_j V0_j (X_j - X_i) (x) g_ij,       C_i = M_i^{-T}  (physics/gradient.py;
@@ -55,19 +55,18 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
     last value. Fd_out holds dF (zero for skipped and invalid particles): since F is linear in
     the positions and the leapfrog drift is x^{n+1} = x^n + dt v^{n+1/2}, F^n = F^{n+1} - dt dF
     exactly (used by the hourglass energy bookkeeping of tl_force_pass).
-    Writes the step's active bonds of i (j not skipped, 0 < r0 < support) at
-    pair_j[offsets[i] : offsets[i] + pair_n[i]] (sph/support.py), which tl_force_pass reads:
-    both pair loops are then free of tests (vectorised, sph/loops.py).
+    The bonds are the active ones (j not skipped, 0 < r0 < support) at
+    pair_j[offsets[i] : offsets[i] + pair_n[i]] (sph/support.py, rebuilt when the skip mask
+    changes), which tl_force_pass reads too: both pair loops are free of tests (vectorised).
     """
     n = X.shape[0]
-    inv_h, cg, _, rs2 = kernel_constants(h, kind, dim)
+    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
         C = C_out[i]
         L = L_out[i]
         Q = Q_out[i]
         Fd = Fd_out[i]
         if skip[i]:
-            pair_n[i] = 0
             for a in range(3):
                 for b in range(3):
                     C[a, b] = 1.0 if a == b else 0.0
@@ -87,19 +86,8 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, indices, ski
         vi0 = v[i, 0]
         vi1 = v[i, 1]
         vi2 = v[i, 2]
-        k = offsets[i]
-        for p in range(offsets[i], offsets[i + 1]):
-            j = indices[p]
-            d0 = Xi0 - X[j, 0]
-            d1 = Xi1 - X[j, 1]
-            d2 = Xi2 - X[j, 2]
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            if r2 < rs2 and r2 > 0.0 and not skip[j]:
-                pair_j[k] = j
-                k += 1
-        count = k - offsets[i]
-        pair_n[i] = count
-        for p in range(offsets[i], k):
+        count = pair_n[i]
+        for p in range(offsets[i], offsets[i] + count):
             j = pair_j[p]
             d0 = Xi0 - X[j, 0]
             d1 = Xi1 - X[j, 1]
@@ -270,8 +258,8 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, pair_j, pair_
 
     The bonds are the step's active ones (tl_deformation_pass); the loop has no branch (the
     hourglass condition is the factor hg_on_i hg_on_j, hg_on = 1.0 for a particle neither cut
-    nor failed (unless KEEP), filled here first), so that LLVM vectorises it. A current pair distance below
-    1e-12 h (coincident particles) is floored there: its viscous term is zero anyway
+    nor failed (unless KEEP), filled here first), so that LLVM vectorises it. A current pair
+    distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
     (v_ij . dx = 0).
     """
     n = X.shape[0]
@@ -357,8 +345,8 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, pair_j, pair_
                 ep2 = x2 - 0.5 * ((F[i, 2, 0] + F[j, 2, 0]) * d0
                                   + (F[i, 2, 1] + F[j, 2, 1]) * d1
                                   + (F[i, 2, 2] + F[j, 2, 2]) * d2)
-                kap = hg_i * hg_on[j] * hourglass_coefficient(stab, E, v0i, v0j, cw * shape_w(q0, kind),
-                                                 r0)
+                w0 = cw * shape_w(q0, kind)
+                kap = hg_i * hg_on[j] * hourglass_coefficient(stab, E, v0i, v0j, w0, r0)
                 a0 -= kap * inv_mi * ep0
                 a1 -= kap * inv_mi * ep1
                 a2 -= kap * inv_mi * ep2

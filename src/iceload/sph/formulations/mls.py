@@ -67,7 +67,7 @@ class MLSFormulation:
         # c E tau, the factor of eta_ij (physics/mls.stabilization_eta)
         self.stab_coef = self.stabilization * self.youngs_modulus * self.tau
         self._no_skip = np.zeros(model.num_particles, dtype=np.uint8)
-        self.support = SupportList(model.num_particles)
+        self.support = SupportList(model.num_particles, model.support, model.h, positive=False)
 
     def allocate(self, state) -> None:
         """state.extra: mls_minv (N,4,4) M^{-1}; mls_volume0 (N,) start-of-step volumes;
@@ -99,13 +99,13 @@ class MLSFormulation:
         np.divide(m.mass, state.density, out=vol0)
         minv = ex["mls_minv"]
         Q = ex["mls_force_tensor"]
-        pair_j, pair_n = self.support.arrays(nlist)
+        pair_j, pair_n = self.support.update(state.position, nlist, skip)
         mls_deformation_pass(state.position, state.velocity, m.mass, vol0, m.h, m.kernel, m.dim,
-                             nlist.offsets, nlist.indices, skip, self.ql,
+                             nlist.offsets, pair_j, pair_n, skip, self.ql,
                              state.stress, state.plastic_strain, state.failed,
                              m.material_table, m.failed_mode, dt, minv, ex["mls_status"],
                              state.velocity_gradient, state.stress_work, state.plastic_work,
-                             state.newly_failed, pair_j, pair_n)
+                             state.newly_failed)
         mls_density_pass(state.velocity_gradient, m.mass, state.density, dt, state.volume)
         mls_stabilization_pass(state.position, state.velocity, m.mass, state.density,
                                state.volume, state.velocity_gradient, state.stress, m.h,

@@ -28,7 +28,7 @@ class SymmetricRenormalized:
     def __init__(self, model):
         self.model = model
         self._skip = np.zeros(model.num_particles, dtype=np.uint8)
-        self.support = SupportList(model.num_particles)
+        self.support = SupportList(model.num_particles, model.support, model.h)
         self.volume_stress = np.zeros((model.num_particles, 3, 3))   # P_i = V_i sigma_i C_i
 
     def allocate(self, state) -> None:
@@ -51,14 +51,14 @@ class SymmetricRenormalized:
         if m.artificial_stress > 0.0:
             artificial_stress_pass(state.stress, state.density, m.artificial_stress,
                                    state.art_stress)
-        pair_j, pair_n = self.support.arrays(nlist)
+        pair_j, pair_n = self.support.update(state.position, nlist, skip)
         np.divide(m.mass, state.density, out=state.volume)   # start-of-step V = m / rho
         deformation_stress_pass(state.position, state.velocity, m.mass, state.volume, m.h,
-                                m.kernel, m.dim, nlist.offsets, nlist.indices, skip,
+                                m.kernel, m.dim, nlist.offsets, pair_j, pair_n, skip,
                                 state.stress, state.plastic_strain, state.failed,
                                 m.material_table, m.failed_mode, dt, state.correction,
                                 state.velocity_gradient, state.stress_work, state.plastic_work,
-                                state.newly_failed, pair_j, pair_n)
+                                state.newly_failed)
         corrected_stress_pass(state.stress, state.correction, state.velocity_gradient, m.mass,
                               state.density, dt, state.corrected_stress, state.volume,
                               self.volume_stress)

@@ -87,7 +87,8 @@ class TotalLagrangian:
         self.stabilization = float(stabilization)
         self.reference = np.ascontiguousarray(model.position0, dtype=np.float64)
         self.bonds = VerletSearch(model.support, 0.0).allocate(self.reference)
-        self.support = SupportList(model.num_particles)   # the step's active bonds
+        self.support = SupportList(model.num_particles, model.support, model.h,
+                                   moving=False)   # the active bonds
         self.youngs_modulus = youngs_modulus(model.material.bulk_modulus,
                                              model.material.shear_modulus)
         n = model.num_particles
@@ -138,16 +139,16 @@ class TotalLagrangian:
         ex = state.extra
         skip = self.skip_mask(state)
         b = self.bonds
-        pair_j, pair_n = self.support.arrays(b)
+        pair_j, pair_n = self.support.update(self.reference, b, skip)
         tl_deformation_pass(self.reference, state.position, state.velocity, m.mass,
-                            m.density0, m.h, m.kernel, m.dim, b.offsets, b.indices, skip,
+                            m.density0, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
                             state.stress, state.plastic_strain, state.failed,
                             m.material_table, m.failed_mode, dt, J_MIN, J_MAX,
                             state.correction, ex["deformation_gradient"],
                             ex["deformation_rate"], state.velocity_gradient,
                             state.corrected_stress, state.density, state.volume,
                             ex["tl_cut"], state.stress_work, state.plastic_work,
-                            state.newly_failed, pair_j, pair_n)
+                            state.newly_failed)
         tl_force_pass(self.reference, state.position, state.velocity, m.mass, m.density0,
                       state.density, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
                       ex["tl_cut"], state.failed, m.failed_mode, state.corrected_stress,

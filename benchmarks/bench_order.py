@@ -1,0 +1,69 @@
+"""What the particle order costs: one symmetric step of the 60x60x5 lattice in three orders.
+
+- lattice order: as the builder samples the ice sheet (x-major, then y, then z: the finest
+  cell order, neighbours of i within a few hundred indices);
+- shuffled: a random permutation of the same particles (the worst locality);
+- shuffled, then cell-sorted: the permutation sorted by cells of the kernel support (x-major),
+  what a one-time reordering would give for an arbitrary input order.
+Each is built with model.builder.build(case, position=...), timed side by side (best of four
+rounds of --steps steps), with the neighbour-list build.
+
+    python benchmarks/bench_order.py [--threads 2] [--steps 10]
+"""
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+import common
+from iceload.model.builder import build
+from iceload.sph.formulations import make_formulation
+from iceload.sph.solver import SPHSolver
+
+
+def cell_order(x, size):
+    """Indices that sort x by cells of side ``size`` (x-major, then y, then z), stable."""
+    c = np.floor((x - x.min(axis=0)) / size).astype(np.int64)
+    ny, nz = c[:, 1].max() + 1, c[:, 2].max() + 1
+    return np.argsort((c[:, 0] * ny + c[:, 1]) * nz + c[:, 2], kind="stable")
+
+
+def make(case, x):
+    model, state, control, structure = build(case, position=x)
+    form = make_formulation("symmetric", model)
+    solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
+    state.velocity += np.random.default_rng(0).normal(0.0, 0.05, state.velocity.shape)
+    dt = form.stable_dt(state, case.time.cfl, 2.0)
+    solver.initialize(state, control, dt)
+    return model, state, control, solver, dt
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    common.thread_arg(ap)
+    ap.add_argument("--steps", type=int, default=10)
+    args = ap.parse_args()
+    threads = common.set_threads(args.threads)
+    common.header(threads)
+    case = common.lattice_case(*common.DEFAULT_LATTICE)
+    model, state, _, _ = build(case)
+    x0 = state.position.copy()
+    xs = x0[np.random.default_rng(1).permutation(len(x0))]
+    runs = {"lattice order": make(case, x0), "shuffled": make(case, xs),
+            "shuffled, then cell-sorted": make(case, xs[cell_order(xs, model.support)])}
+    step, build_t = {}, {}
+    for _ in range(4):
+        for name, (m, s, c, solver, dt) in runs.items():
+            step[name] = min(step.get(name, 1e9),
+                             common.time_steps(solver, s, c, dt, args.steps) / args.steps)
+            build_t[name] = min(build_t.get(name, 1e9),
+                                common.time_call(lambda: solver.search.allocate(s.position), 1))
+    base = step["lattice order"]
+    rows = [(name, f"{step[name] * 1e3:.2f}", f"{step[name] / base:.2f}",
+             f"{build_t[name] * 1e3:.2f}") for name in runs]
+    common.print_table(("order", "ms/step", "vs lattice", "nbr build ms"), rows)
+
+
+if __name__ == "__main__":
+    main()
