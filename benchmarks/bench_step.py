@@ -86,7 +86,8 @@ def profile(model, state, control, form, solver, dt, steps):
     clock("momentum", lambda: loops.momentum_pass(
         state.position, state.velocity, m.mass, state.density, state.volume,
         state.corrected_stress, form.volume_stress, m.h, m.kernel, m.dim, nl.offsets, pj, pn,
-        m.material_table, m.viscosity_alpha, m.viscosity_beta, state.acceleration,
+        m.material_table, m.viscosity_alpha, m.viscosity_beta, m.artificial_stress,
+        m.artificial_stress_exponent, m.w_spacing, state.art_stress, state.acceleration,
         state.visc_power))
     clock("contact (exact cylinder)", lambda: solver._contact(state, dt))
     clock("contact (SDF grid, ring)", grid_contact(model, state, dt))

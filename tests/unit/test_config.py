@@ -194,3 +194,13 @@ def test_case_is_frozen():
     case = iceload.load_case("demo")
     with pytest.raises(Exception):
         case.ice.spacing = 0.5  # type: ignore[misc]
+
+
+def test_artificial_stress_exponent_must_be_an_integer():
+    """The exponent of (W/W(dp))^n is applied by multiplications in the pair loop: a
+    fractional n is refused with the key's name, a float with no fraction is accepted."""
+    with pytest.raises(CaseError) as info:
+        iceload.load_case("demo", {"method.artificial_stress_exponent": 4.5})
+    assert "artificial_stress_exponent" in str(info.value)
+    assert iceload.load_case("demo", {"method.artificial_stress_exponent": 4.0}) \
+        .method.artificial_stress_exponent == 4

@@ -86,7 +86,9 @@ class MethodSection(_Section):
     viscosity_alpha: float = Field(0.06, ge=0.0, description="Monaghan linear coefficient (LS-DYNA Q2)")
     viscosity_beta: float = Field(1.5, ge=0.0, description="Monaghan quadratic coefficient (LS-DYNA Q1)")
     artificial_stress: float = Field(0.0, ge=0.0, le=1.0, description="Gray et al. epsilon (0 = off)")
-    artificial_stress_exponent: float = Field(4.0, gt=0.0)
+    artificial_stress_exponent: int = Field(
+        4, ge=1, le=31, description="Gray et al. n of (W/W(dp))^n; an integer, applied by "
+        "multiplications in the vectorised pair loop")
     neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
     mls_ql: float = Field(0.01, ge=0.0, le=1.0,
                           description="MLS moment-matrix regularisation (LS-DYNA QL)")

@@ -204,13 +204,17 @@ def build_sdf(components, lo, hi, spacing, band) -> SDFGrid:
         f = np.asarray(m.faces, dtype=np.int64)
         fn, en, vn = pseudo_normals(v, f)
         d2 = np.full(shape, np.inf)
-        d = np.zeros(shape)
-        g = np.zeros(shape + (3,))
-        fi = np.full(shape, -1, dtype=np.int32)
+        if len(components) == 1:      # one mesh: straight into the grid (no second copy)
+            d, g, fi = dist, grad, face
+        else:
+            d = np.zeros(shape)
+            g = np.zeros(shape + (3,))
+            fi = np.full(shape, -1, dtype=np.int32)
         _narrow_band(np.ascontiguousarray(v[f]), fn, en, vn, lo, spacing, dims, band, d2, d, g,
                      fi, face0)
         _fill_far(d2, d, band)
-        _union(dist, grad, face, d, g, fi)
+        if len(components) > 1:
+            _union(dist, grad, face, d, g, fi)
         face0 += len(f)
     return SDFGrid(lo, float(spacing), dist, grad, face, float(band))
 

@@ -37,7 +37,7 @@ class Model:
     viscosity_alpha: float
     viscosity_beta: float
     artificial_stress: float
-    artificial_stress_exponent: float
+    artificial_stress_exponent: int
     w_spacing: float             # W(spacing) for the artificial stress
     bounds: np.ndarray           # (2, 3) box outside which a particle has escaped
 

@@ -115,12 +115,54 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P):
                 P[i, a, b] = vi * q
 
 
+@njit(cache=True, inline="always")
+def _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho, vol, P, h, inv_h, cg,
+                   kind, c0, alpha, beta, tiny):
+    """One pair of momentum_pass: (d, r, e = grad_i W_ij, V_j e, P_j e, -m_j Pi_ij e, the
+    viscous power m_j Pi_ij v_ij . e), branch-free but for the receding-pair select."""
+    d0 = xi0 - x[j, 0]
+    d1 = xi1 - x[j, 1]
+    d2 = xi2 - x[j, 2]
+    r2 = d0 * d0 + d1 * d1 + d2 * d2
+    r = max(math.sqrt(r2), tiny)
+    fw = cg * shape_dw(r * inv_h, kind) / r
+    e0 = fw * d0
+    e1 = fw * d1
+    e2 = fw * d2
+    vj = vol[j]
+    u0 = vi0 - v[j, 0]
+    u1 = vi1 - v[j, 1]
+    u2 = vi2 - v[j, 2]
+    vdx = u0 * d0 + u1 * d1 + u2 * d2
+    f = 0.0
+    if vdx < 0.0:
+        f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+    return (r, e0, e1, e2, vj * e0, vj * e1, vj * e2,
+            P[j, 0, 0] * e0 + P[j, 0, 1] * e1 + P[j, 0, 2] * e2,
+            P[j, 1, 0] * e0 + P[j, 1, 1] * e1 + P[j, 1, 2] * e2,
+            P[j, 2, 0] * e0 + P[j, 2, 1] * e1 + P[j, 2, 2] * e2,
+            -f * e0, -f * e1, -f * e2, f * (u0 * e0 + u1 * e1 + u2 * e2))
+
+
+@njit(cache=True, inline="always")
+def _power(x, n):
+    """x ** n for an integer n in 0..31, by squaring in a fixed number of steps (no library
+    call, no data-dependent branch: the pair loop stays vectorisable)."""
+    y = 1.0
+    b = x
+    for bit in range(5):
+        if (n >> bit) & 1:
+            y *= b
+        b *= b
+    return y
+
+
 @njit(cache=True, parallel=True, fastmath=True)
 def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pair_n, mat,
-                  alpha, beta, acc, visc_power):
+                  alpha, beta, art_eps, art_n, w_dp, R, acc, visc_power):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
-    a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij ]
+    a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij + m_j (R_i + R_j) f_ij^n e_ij ]
 
     (V_j / rho_i = m_j / (rho_i rho_j)). The stress term is the adjoint of the renormalized
     velocity gradient of deformation_stress_pass (Bonet & Lok 1999): antisymmetric in (i, j),
@@ -129,18 +171,22 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
     (Q_i sum_j V_j e_ij + sum_j P_j e_ij) / rho_i: 12 multiply-adds a pair instead of 21.
     The viscosity uses the plain kernel gradient:
     visc_power_i = 0.5 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0 (W) is always a dissipation.
-    The pairs are the support list of this step (module docstring): a skipped particle has
-    none. The artificial stress, when on, is added by
-    artificial_stress_force_pass (a branch for it in this loop stops its vectorisation).
+    The last term is Gray's artificial stress (art_eps > 0; f_ij = W_ij / W(dp); R from
+    artificial_stress_pass); its exponent n is an integer (Gray's 4 by default), applied by
+    multiplications: pow is a library call that would keep the loop scalar.
+    The pairs are the support list (module docstring): a skipped particle has none. The test
+    on art_eps is outside the pair loops: a branch on it inside kept the loop from being
+    vectorised.
     """
     n = x.shape[0]
     c0 = mat[MAT_C]
-    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
+    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
+    inv_wdp = 1.0 / w_dp
     for i in prange(n):
         s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
-        b0 = b1 = b2 = 0.0          # viscosity
+        b0 = b1 = b2 = 0.0          # viscosity and artificial stress
         pv = 0.0
         xi0 = x[i, 0]
         xi1 = x[i, 1]
@@ -149,34 +195,42 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
         vi1 = v[i, 1]
         vi2 = v[i, 2]
         rhoi = rho[i]
-        for p in range(offsets[i], offsets[i] + pair_n[i]):
-            j = pair_j[p]
-            d0 = xi0 - x[j, 0]
-            d1 = xi1 - x[j, 1]
-            d2 = xi2 - x[j, 2]
-            r2 = d0 * d0 + d1 * d1 + d2 * d2
-            r = max(math.sqrt(r2), tiny)
-            fw = cg * shape_dw(r * inv_h, kind) / r
-            e0 = fw * d0
-            e1 = fw * d1
-            e2 = fw * d2
-            vj = vol[j]
-            s0 += vj * e0
-            s1 += vj * e1
-            s2 += vj * e2
-            t0 += P[j, 0, 0] * e0 + P[j, 0, 1] * e1 + P[j, 0, 2] * e2
-            t1 += P[j, 1, 0] * e0 + P[j, 1, 1] * e1 + P[j, 1, 2] * e2
-            t2 += P[j, 2, 0] * e0 + P[j, 2, 1] * e1 + P[j, 2, 2] * e2
-            u0 = vi0 - v[j, 0]
-            u1 = vi1 - v[j, 1]
-            u2 = vi2 - v[j, 2]
-            vdx = u0 * d0 + u1 * d1 + u2 * d2
-            if vdx < 0.0:
-                f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
-                b0 -= f * e0
-                b1 -= f * e1
-                b2 -= f * e2
-                pv += f * (u0 * e0 + u1 * e1 + u2 * e2)
+        if art_eps > 0.0:
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
+                (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
+                 dpv) = _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho,
+                                       vol, P, h, inv_h, cg, kind, c0, alpha, beta, tiny)
+                s0 += ds0
+                s1 += ds1
+                s2 += ds2
+                t0 += dt0
+                t1 += dt1
+                t2 += dt2
+                f = mass[j] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, art_n)
+                b0 += db0 + f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
+                                 + (R[i, 0, 2] + R[j, 0, 2]) * e2)
+                b1 += db1 + f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
+                                 + (R[i, 1, 2] + R[j, 1, 2]) * e2)
+                b2 += db2 + f * ((R[i, 2, 0] + R[j, 2, 0]) * e0 + (R[i, 2, 1] + R[j, 2, 1]) * e1
+                                 + (R[i, 2, 2] + R[j, 2, 2]) * e2)
+                pv += dpv
+        else:
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
+                 dpv) = _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, pair_j[p], x, v,
+                                       mass, rho, vol, P, h, inv_h, cg, kind, c0, alpha, beta,
+                                       tiny)
+                s0 += ds0
+                s1 += ds1
+                s2 += ds2
+                t0 += dt0
+                t1 += dt1
+                t2 += dt2
+                b0 += db0
+                b1 += db1
+                b2 += db2
+                pv += dpv
         inv_rhoi = 1.0 / rhoi
         acc[i, 0] = (Q[i, 0, 0] * s0 + Q[i, 0, 1] * s1 + Q[i, 0, 2] * s2 + t0) * inv_rhoi + b0
         acc[i, 1] = (Q[i, 1, 0] * s0 + Q[i, 1, 1] * s1 + Q[i, 1, 2] * s2 + t1) * inv_rhoi + b1
@@ -188,33 +242,3 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
 def artificial_stress_pass(sigma, rho, eps, R):
     for i in prange(sigma.shape[0]):
         artificial_stress_tensor(sigma[i], rho[i], eps, R[i])
-
-
-@njit(cache=True, parallel=True, fastmath=True)
-def artificial_stress_force_pass(x, mass, h, kind, dim, offsets, pair_j, pair_n, art_n, w_dp, R,
-                                 acc):
-    """Adds Gray's artificial stress force to acc (after momentum_pass):
-    a_i += sum_j m_j (R_i + R_j) f_ij^n e_ij, f_ij = W_ij / W(dp), over the support list."""
-    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
-    for i in prange(x.shape[0]):
-        a0 = a1 = a2 = 0.0
-        for p in range(offsets[i], offsets[i] + pair_n[i]):
-            j = pair_j[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = max(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), 1e-12 * h)
-            fw = cg * shape_dw(r * inv_h, kind) / r
-            e0 = fw * d0
-            e1 = fw * d1
-            e2 = fw * d2
-            f = mass[j] * (cw * shape_w(r * inv_h, kind) / w_dp) ** art_n
-            a0 += f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
-                       + (R[i, 0, 2] + R[j, 0, 2]) * e2)
-            a1 += f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
-                       + (R[i, 1, 2] + R[j, 1, 2]) * e2)
-            a2 += f * ((R[i, 2, 0] + R[j, 2, 0]) * e0 + (R[i, 2, 1] + R[j, 2, 1]) * e1
-                       + (R[i, 2, 2] + R[j, 2, 2]) * e2)
-        acc[i, 0] += a0
-        acc[i, 1] += a1
-        acc[i, 2] += a2

@@ -14,8 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from ...constitutive.failure import REMOVE
-from ..loops import (artificial_stress_force_pass, artificial_stress_pass,
-                     corrected_stress_pass, deformation_stress_pass, momentum_pass)
+from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_stress_pass,
+                     momentum_pass)
 from ..support import SupportList
 
 
@@ -65,9 +65,5 @@ class SymmetricRenormalized:
         momentum_pass(state.position, state.velocity, m.mass, state.density, state.volume,
                       state.corrected_stress, self.volume_stress, m.h, m.kernel, m.dim,
                       nlist.offsets, pair_j, pair_n, m.material_table, m.viscosity_alpha,
-                      m.viscosity_beta, state.acceleration, state.visc_power)
-        if m.artificial_stress > 0.0:
-            artificial_stress_force_pass(state.position, m.mass, m.h, m.kernel, m.dim,
-                                         nlist.offsets, pair_j, pair_n,
-                                         m.artificial_stress_exponent, m.w_spacing,
-                                         state.art_stress, state.acceleration)
+                      m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent,
+                      m.w_spacing, state.art_stress, state.acceleration, state.visc_power)

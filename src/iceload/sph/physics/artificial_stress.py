@@ -11,7 +11,17 @@ from numba import njit
 
 @njit(cache=True)
 def artificial_stress_tensor(s, rho, eps, out):
-    """out <- R (3x3) for a particle with stress s and density rho."""
+    """out <- R (3x3) for a particle with stress s and density rho. R = 0 without a tensile
+    principal stress; Gershgorin's bound max_a (s_aa + sum_b!=a |s_ab|) >= lambda_max
+    detects most such particles (all of a compressed or unstressed body) without the
+    eigen-decomposition."""
+    bound = max(s[0, 0] + abs(s[0, 1]) + abs(s[0, 2]), s[1, 1] + abs(s[1, 0]) + abs(s[1, 2]),
+                s[2, 2] + abs(s[2, 0]) + abs(s[2, 1]))
+    if bound <= 0.0:
+        for a in range(3):
+            for b in range(3):
+                out[a, b] = 0.0
+        return
     w, v = np.linalg.eigh(s)
     for a in range(3):
         for b in range(3):
