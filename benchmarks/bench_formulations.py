@@ -6,7 +6,9 @@ velocity of 0.05 m/s so the lattice deforms) - and ``paper-smooth`` at its own s
 (0.125 m, 43 264 particles). Each (case, formulation) is built with the package's solver
 factory, warmed up (Numba compile or cache load, first rebuild) and then timed over --steps
 full steps (solver.step: kicks, drift, neighbour check, the formulation's passes, contact,
-structure loads), one after the other in this process.
+structure loads); the formulations of a case take turns for --rounds rounds and each keeps its
+best round (the machine's noise comes in bursts of tens of percent: interleaved best-of rounds
+keep the ratios honest).
 
 Columns: N = particles (SPH) or hexahedral elements (FEM, its nodes are more); ms/step;
 M point-steps/s (particle-steps, element-steps for fem); ratio = ms/step over the symmetric
@@ -29,6 +31,7 @@ def main():
     common.lattice_arg(ap)
     ap.add_argument("--steps", type=int, default=30, help="timed steps per run (default 30)")
     ap.add_argument("--warmup", type=int, default=3, help="untimed steps first (default 3)")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds (default 3)")
     ap.add_argument("--cases", default="lattice,paper-smooth",
                     help="comma list: lattice and/or built-in case names")
     ap.add_argument("--formulations", default=",".join(common.FORMULATIONS))
@@ -39,24 +42,28 @@ def main():
     for f in forms:
         if f not in common.FORMULATIONS:
             raise SystemExit(f"--formulations {f!r}: allowed {', '.join(common.FORMULATIONS)}")
-    common.header(threads, f", {args.steps} timed steps after {args.warmup}")
+    common.header(threads, f", best of {args.rounds} rounds of {args.steps} steps after "
+                           f"{args.warmup}")
     rows = []
     for token in args.cases.split(","):
         label = common.case_label(token, lattice)
-        ref = None
+        benches = {}
         for form in forms:
-            case = common.case_for(token, form, lattice, args.dx, args.h_factor)
-            bench = common.make_bench(case)
-            common.warm_up(bench, args.warmup)
-            wall = bench.step(args.steps)
-            ms = 1e3 * wall / args.steps
+            benches[form] = common.make_bench(common.case_for(token, form, lattice, args.dx,
+                                                              args.h_factor))
+            common.warm_up(benches[form], args.warmup)
+        best = {form: float("inf") for form in forms}
+        for _ in range(args.rounds):
+            for form, bench in benches.items():
+                best[form] = min(best[form], bench.step(args.steps) / args.steps)
+        ref = 1e3 * best["symmetric"] if "symmetric" in best else None
+        for form, bench in benches.items():
+            ms = 1e3 * best[form]
             n = bench.num_points
-            if form == "symmetric":
-                ref = ms
             ratio = f"{ms / ref:.2f}" if ref else "-"
-            rows.append((form, label, n, ms, n * args.steps / wall / 1e6, ratio))
+            rows.append((form, label, n, ms, n / best[form] / 1e6, ratio))
             print(f"  done: {form:16s} {label:14s} N {n:7d}  {ms:9.2f} ms/step", flush=True)
-            del bench
+        del benches
     print()
     common.print_table(("formulation", "case", "N", "ms/step", "M pt-steps/s", "ratio"),
                        rows, ("", "", "d", ".2f", ".3f", ""))

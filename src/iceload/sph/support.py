@@ -48,6 +48,17 @@ def fill_support_list(x, offsets, indices, skip, radius, positive, pair_j, pair_
         pair_n[i] = k - offsets[i]
 
 
+@njit(cache=True)
+def _mask_changed(mask, last):
+    """True if ``mask`` differs from ``last``; ``last`` becomes a copy of ``mask``."""
+    changed = False
+    for i in range(mask.shape[0]):
+        if mask[i] != last[i]:
+            changed = True
+            last[i] = mask[i]
+    return changed
+
+
 class SupportList:
     """Owned by a formulation; ``update`` returns (pair_j, pair_n) valid for this step.
 
@@ -66,11 +77,11 @@ class SupportList:
         self.reference_position = np.zeros((num_particles, 3))
         self.builds = 0
         self._indices = None          # the Verlet list's index array of the last build
-        self._skipped = -1            # skipped particles at the last build
+        self._skip = np.zeros(num_particles, dtype=np.uint8)   # skip mask of the last build
 
     def update(self, x, nlist, skip):
-        skipped = int(skip.sum())
-        if (nlist.indices is not self._indices or skipped != self._skipped
+        skip_changed = _mask_changed(skip, self._skip)
+        if (nlist.indices is not self._indices or skip_changed
                 or (self.moving and max_displacement(x, self.reference_position)
                     > 0.5 * self.skin)):
             need = nlist.indices.shape[0]
@@ -80,7 +91,6 @@ class SupportList:
                               self.positive, self.pair_j, self.pair_n)
             self.reference_position[:] = x
             self._indices = nlist.indices
-            self._skipped = skipped
             self.builds += 1
         return self.pair_j, self.pair_n
 
