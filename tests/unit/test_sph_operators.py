@@ -397,3 +397,20 @@ def test_support_list_kept_between_steps_gives_the_fresh_sums(name):
     j5 = [form.support.pair_j[solver.nlist.offsets[i]:solver.nlist.offsets[i]
                               + form.support.pair_n[i]] for i in range(n)]
     assert not any((js == 5).any() for js in j5)
+
+
+def test_integer_power_of_the_artificial_stress_matches_pow():
+    """momentum_pass applies Gray's (W/W(dp))^n by products over the binary digits of n (no
+    pow in the vectorised loop): equal to x ** n for every allowed n."""
+    from numba import njit
+    from iceload.sph.loops import _power
+
+    @njit
+    def power(x, n):
+        bits = (float(n & 1), float((n >> 1) & 1), float((n >> 2) & 1), float((n >> 3) & 1),
+                float((n >> 4) & 1))
+        return _power(x, bits)
+
+    for n in range(1, 32):
+        for x in (0.0, 0.3, 0.999, 1.0, 1.7):
+            assert power(x, n) == pytest.approx(x ** n, rel=1e-12, abs=1e-300)

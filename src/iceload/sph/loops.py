@@ -145,14 +145,14 @@ def _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho, vol, 
 
 
 @njit(cache=True, inline="always")
-def _power(x, n):
-    """x ** n for an integer n in 0..31, by squaring in a fixed number of steps (no library
-    call, no data-dependent branch: the pair loop stays vectorisable)."""
+def _power(x, bits):
+    """x ** n for an integer n in 0..31 given as its 5 binary digits ``bits`` (floats 0 or 1):
+    prod_k (bits_k x^(2^k) + 1 - bits_k), each factor exactly x^(2^k) or 1; float arithmetic
+    only (no library call, no branch, no integer test: the pair loop stays vectorisable)."""
     y = 1.0
     b = x
-    for bit in range(5):
-        if (n >> bit) & 1:
-            y *= b
+    for k in range(5):
+        y *= bits[k] * b + (1.0 - bits[k])
         b *= b
     return y
 
@@ -183,6 +183,8 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
     inv_wdp = 1.0 / w_dp
+    bits = (float(art_n & 1), float((art_n >> 1) & 1), float((art_n >> 2) & 1),
+            float((art_n >> 3) & 1), float((art_n >> 4) & 1))
     for i in prange(n):
         s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
@@ -207,7 +209,7 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
                 t0 += dt0
                 t1 += dt1
                 t2 += dt2
-                f = mass[j] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, art_n)
+                f = mass[j] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, bits)
                 b0 += db0 + f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
                                  + (R[i, 0, 2] + R[j, 0, 2]) * e2)
                 b1 += db1 + f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
