@@ -5,7 +5,7 @@
 - shuffled: a random permutation of the same particles (the worst locality);
 - shuffled, then cell-sorted: the permutation sorted by cells of the kernel support (x-major),
   what a one-time reordering would give for an arbitrary input order.
-Each is built with model.builder.build(case, position=...), timed side by side (best of four
+Each is built by common.make_bench(case, position=...), timed side by side (best of four
 rounds of --steps steps), with the neighbour-list build.
 
     python benchmarks/bench_order.py [--threads 2] [--steps 10]
@@ -18,8 +18,6 @@ import numpy as np
 
 import common
 from iceload.model.builder import build
-from iceload.sph.formulations import make_formulation
-from iceload.sph.solver import SPHSolver
 
 
 def cell_order(x, size):
@@ -27,16 +25,6 @@ def cell_order(x, size):
     c = np.floor((x - x.min(axis=0)) / size).astype(np.int64)
     ny, nz = c[:, 1].max() + 1, c[:, 2].max() + 1
     return np.argsort((c[:, 0] * ny + c[:, 1]) * nz + c[:, 2], kind="stable")
-
-
-def make(case, x):
-    model, state, control, structure = build(case, position=x)
-    form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
-    state.velocity += np.random.default_rng(0).normal(0.0, 0.05, state.velocity.shape)
-    dt = form.stable_dt(state, case.time.cfl, 2.0)
-    solver.initialize(state, control, dt)
-    return model, state, control, solver, dt
 
 
 def main():
@@ -50,15 +38,15 @@ def main():
     model, state, _, _ = build(case)
     x0 = state.position.copy()
     xs = x0[np.random.default_rng(1).permutation(len(x0))]
-    runs = {"lattice order": make(case, x0), "shuffled": make(case, xs),
-            "shuffled, then cell-sorted": make(case, xs[cell_order(xs, model.support)])}
+    orders = {"lattice order": x0, "shuffled": xs,
+              "shuffled, then cell-sorted": xs[cell_order(xs, model.support)]}
+    runs = {name: common.make_bench(case, position=x) for name, x in orders.items()}
     step, build_t = {}, {}
     for _ in range(4):
-        for name, (m, s, c, solver, dt) in runs.items():
-            step[name] = min(step.get(name, 1e9),
-                             common.time_steps(solver, s, c, dt, args.steps) / args.steps)
-            build_t[name] = min(build_t.get(name, 1e9),
-                                common.time_call(lambda: solver.search.allocate(s.position), 1))
+        for name, b in runs.items():
+            step[name] = min(step.get(name, 1e9), b.step(args.steps) / args.steps)
+            build_t[name] = min(build_t.get(name, 1e9), common.time_call(
+                lambda: b.solver.search.allocate(b.state.position), 1))
     base = step["lattice order"]
     rows = [(name, f"{step[name] * 1e3:.2f}", f"{step[name] / base:.2f}",
              f"{build_t[name] * 1e3:.2f}") for name in runs]

@@ -16,47 +16,8 @@ import time
 import numba
 import numpy as np
 
+import common
 import iceload
-from iceload.model.builder import build
-from iceload.sph.formulations import make_formulation
-from iceload.sph.solver import SPHSolver
-
-
-def make(nx, ny, nz, dx=0.1):
-    case = iceload.load_case("demo", {"ice.spacing": dx, "ice.length": nx * dx,
-                                      "ice.width": ny * dx, "ice.thickness": nz * dx,
-                                      "environment.gravity": 9.81})
-    model, state, control, structure = build(case)
-    form = make_formulation("symmetric", model)
-    solver = SPHSolver(model, form, case.method.neighbor_skin, structure)
-    rng = np.random.default_rng(0)
-    state.velocity += rng.normal(0.0, 0.05, state.velocity.shape)   # some deformation
-    dt = form.stable_dt(state, 0.3, 2.0)
-    solver.initialize(state, control, dt)
-    return model, state, control, form, solver, dt
-
-
-def pairs_in_support(model, solver, state):
-    x = state.position
-    off, idx = solver.nlist.offsets, solver.nlist.indices
-    i = np.repeat(np.arange(len(off) - 1), np.diff(off))
-    r = np.linalg.norm(x[i] - x[idx], axis=1)
-    return int((r < model.support).sum())
-
-
-def memory_per_particle(model, state, solver):
-    arrays = [v for v in vars(state).values() if isinstance(v, np.ndarray)]
-    arrays += [v for v in vars(model).values() if isinstance(v, np.ndarray)]
-    arrays += [solver.nlist.offsets, solver.nlist.indices, solver.nlist.reference_position,
-               solver.p_ext, solver.p_contact]
-    return sum(a.nbytes for a in arrays) / model.num_particles
-
-
-def time_steps(solver, state, control, dt, steps):
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        solver.step(state, control, dt)
-    return time.perf_counter() - t0
 
 
 def profile(model, state, control, form, solver, dt, steps):
@@ -134,18 +95,20 @@ def main():
           f"{'Mpairs/s':>9} {'B/particle':>10}")
     ref = None
     for n in (int(s) for s in args.sizes.split(",")):
-        model, state, control, form, solver, dt = make(n, n, 5)
-        time_steps(solver, state, control, dt, 5)              # warm-up (compiled already)
+        bench = common.make_bench(common.lattice_case(n, n, 5))   # 0.05 m/s random velocity
+        model, state, solver = bench.model, bench.state, bench.solver
+        common.warm_up(bench, 5)
         b0 = solver.nlist.builds
-        wall = time_steps(solver, state, control, dt, args.steps)
+        wall = bench.step(args.steps)
         npart = model.num_particles
-        nbrs = pairs_in_support(model, solver, state) / npart
+        nbrs = common.pairs_in_support(state.position, solver.nlist.offsets,
+                                       solver.nlist.indices, model.support) / npart
         rate = npart * args.steps / wall
         print(f"{n}x{n}x5".rjust(12), f"{npart:7d} {nbrs:6.1f} {solver.nlist.builds - b0:6d} "
               f"{rate / 1e6:13.3f} {rate * nbrs / 1e6:9.1f} "
-              f"{memory_per_particle(model, state, solver):10.0f}")
+              f"{common.memory_per_point(bench)[0]:10.0f}")
         if n == 60:
-            ref = (model, state, control, form, solver, dt)
+            ref = (model, state, bench.control, solver.formulation, solver, bench.dt)
     if ref is not None:
         prof = profile(*ref, steps=max(20, args.steps // 4))
         sph = prof["deformation+stress"] + prof["corrected stress"] + prof["momentum"]

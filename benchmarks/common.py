@@ -133,11 +133,12 @@ class Bench:
         return time_steps(self.solver, self.state, self.control, self.dt, steps)
 
 
-def make_bench(case, perturb: float = 0.05, seed: int = 0) -> Bench:
+def make_bench(case, perturb: float = 0.05, seed: int = 0, position=None) -> Bench:
     """Build the case's solver with the package's own factories (FEM: fem.solver.make_fem_solver;
     SPH: verification.common.make_solver, i.e. model.builder.build + make_formulation +
     SPHSolver + initialize), then add a random velocity of ``perturb`` m/s (std) so that the
     lattice deforms (the stress update, plasticity and failure checks do real work).
+    ``position`` (SPH only): particles of one's own instead of the case's ice sheet.
     dt = the solver's stable step at the perturbed speed."""
     from iceload.simulation.integrator import max_speed
     method = case.method.name.value
@@ -146,7 +147,7 @@ def make_bench(case, perturb: float = 0.05, seed: int = 0) -> Bench:
         model, state, control, structure, solver, dt = make_fem_solver(case)
     else:
         from iceload.verification.common import make_solver
-        model, state, control, solver, dt = make_solver(case, None)
+        model, state, control, solver, dt = make_solver(case, position)
         structure = solver.structure
     if perturb > 0.0:
         rng = np.random.default_rng(seed)

@@ -119,7 +119,7 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P):
 def _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho, vol, P, h, inv_h, cg,
                    kind, c0, alpha, beta, tiny):
     """One pair of momentum_pass: (d, r, e = grad_i W_ij, V_j e, P_j e, -m_j Pi_ij e, the
-    viscous power m_j Pi_ij v_ij . e), branch-free but for the receding-pair select."""
+    viscous power m_j Pi_ij v_ij . e), branch-free but for monaghan_pi's receding-pair select."""
     d0 = xi0 - x[j, 0]
     d1 = xi1 - x[j, 1]
     d2 = xi2 - x[j, 2]
@@ -134,9 +134,7 @@ def _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho, vol, 
     u1 = vi1 - v[j, 1]
     u2 = vi2 - v[j, 2]
     vdx = u0 * d0 + u1 * d1 + u2 * d2
-    f = 0.0
-    if vdx < 0.0:
-        f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+    f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)  # 0: receding
     return (r, e0, e1, e2, vj * e0, vj * e1, vj * e2,
             P[j, 0, 0] * e0 + P[j, 0, 1] * e1 + P[j, 0, 2] * e2,
             P[j, 1, 0] * e0 + P[j, 1, 1] * e1 + P[j, 1, 2] * e2,

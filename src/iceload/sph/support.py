@@ -93,7 +93,3 @@ class SupportList:
             self._indices = nlist.indices
             self.builds += 1
         return self.pair_j, self.pair_n
-
-    @property
-    def nbytes(self) -> int:
-        return self.pair_n.nbytes + self.pair_j.nbytes + self.reference_position.nbytes
