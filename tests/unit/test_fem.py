@@ -194,7 +194,9 @@ def test_node_gather_equals_a_scatter_over_live_elements():
 
 def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     """Loop-level patch test: a linear velocity field through element_pass gives the same L and
-    the same (elastic) stress in every element, and no hourglass power."""
+    the same (elastic) stress in every element, and no hourglass power. (L is per-thread
+    scratch: what each thread's last element left in it.)"""
+    import numba
     from iceload.fem.loops import element_pass
     from iceload.model.materials import IceMaterial
     case = load_case("demo", {"ice.material.yield_stress": 1e12,
@@ -207,12 +209,17 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     v = x @ A.T
     z3 = lambda *s: np.zeros((ne,) + s)  # noqa: E731
     failed = np.zeros(ne, dtype=np.uint8)
-    stress, L, fe = z3(3, 3), z3(3, 3), z3(8, 3)
+    stress, fe = z3(3, 3), z3(8, 3)
+    threads = numba.config.NUMBA_NUM_THREADS
+    scratch = lambda *s: np.full((threads,) + s, np.nan)  # noqa: E731
+    L = scratch(3, 3)
     hg, bulk = z3(), z3()
     vol0 = np.full(ne, DX ** 3)
     element_pass(x, v, mesh.conn, failed, stress, z3(), z3(), z3(), failed.copy(), vol0, 900.0,
-                 mat.pack(), 1e-5, 0.1, 1.5, 0.06, z3(8, 3), z3(8, 3), z3(8, 3), L, z3(), z3(),
-                 z3(), fe, hg, bulk)
+                 mat.pack(), 1e-5, 0.1, 1.5, 0.06, scratch(8, 3), scratch(8, 3), scratch(8, 3),
+                 L, z3(), z3(), z3(), fe, hg, bulk)
+    L = L[~np.isnan(L).any(axis=(1, 2))]      # the threads that took elements
+    assert len(L) >= 1
     np.testing.assert_allclose(L, np.broadcast_to(A, L.shape), atol=1e-16)
     D = 0.5 * (A + A.T)
     lam = mat.bulk_modulus - 2.0 * mat.shear_modulus / 3.0

@@ -6,7 +6,7 @@ import pytest
 import trimesh
 
 import iceload
-from iceload.geometry.sdf import build_sdf, closest_point_triangle, sample
+from iceload.geometry.sdf import build_sdf, closest_point_triangle, nearest_face, sample
 from iceload.geometry.shapes import build_structure, front_x
 
 DX = 0.125            # particle spacing the tolerances refer to
@@ -34,6 +34,32 @@ def test_cylinder_distance_and_normal():
     d, n = _query(sdf, pts)
     assert np.abs(d - (r - 1.0)).max() < 0.02 * DX
     assert np.abs(n - np.stack([np.cos(phi), np.sin(phi), 0 * phi], 1)).max() < 0.02
+
+
+def test_face_only_grid_of_the_exact_column():
+    """The smooth column's distance is analytic; its face-only grid must give the same face map
+    as the full grid, and at a point next to the wall a face whose facet spans the point's
+    angle (to within the node spacing)."""
+    case, geom, full = _grid("cylinder")
+    lo, hi = full.origin, full.origin + full.spacing * (np.array(full.shape) - 1)
+    only = build_sdf(geom.components, lo, hi, DX / 4, 0.45, face_only=True)
+    assert only.distance.size == 0 and only.gradient.size == 0
+    assert only.shape == full.shape
+    assert np.array_equal(only.face, full.face)
+    rng = np.random.default_rng(5)
+    r = rng.uniform(1.0, 1.05, 2000)
+    phi = rng.uniform(-np.pi, np.pi, 2000)
+    z = rng.uniform(-1.0, 1.0, 2000)
+    mesh = geom.merged()
+    centre = mesh.triangles_center
+    for ri, pi, zi in zip(r, phi, z):
+        p = (ri * math.cos(pi), ri * math.sin(pi), zi)
+        f = nearest_face(only.origin, only.spacing, only.face, *p)
+        assert f == sample(full.origin, full.spacing, full.distance, full.gradient, full.face,
+                           *p)[4]
+        off = math.remainder(math.atan2(centre[f, 1], centre[f, 0]) - pi, 2 * math.pi)
+        assert abs(off) < 2 * math.pi / 256 + math.sqrt(3) * DX / 4
+    assert nearest_face(only.origin, only.spacing, only.face, 5.0, 0.0, 0.0) == -1
 
 
 def test_ring_cone_face_distance():

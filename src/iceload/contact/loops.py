@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..geometry.cylinder import cylinder_sdf
-from ..geometry.sdf import sample
+from ..geometry.sdf import nearest_face, sample
 from .penalty import penalty_force
 
 ANALYTIC = 0
@@ -54,8 +54,8 @@ def contact_pass(x, v, mass, ignore, kind, radius, dim, origin, h, dist, grad, f
             d, m0, m1, m2, f = sample(origin, h, dist, grad, face, q0, q1, q2)
         if d >= r_c:
             continue
-        if kind == ANALYTIC and dist.size > 0:
-            f = sample(origin, h, dist, grad, face, q0, q1, q2)[4]
+        if kind == ANALYTIC and face.size > 0:
+            f = nearest_face(origin, h, face, q0, q1, q2)
         n0 = c * m0 - s * m1
         n1 = s * m0 + c * m1
         n2 = m2

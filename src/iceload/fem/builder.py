@@ -69,7 +69,7 @@ def build_fem(case, centres=None, boundary=None, velocity=None):
         np.add.at(v0, mesh.conn.ravel(), np.repeat(elem_v, 8, axis=0))
         np.add.at(cnt, mesh.conn.ravel(), 1.0)
         v0 /= cnt[:, None]
-    state = State.initial(model, v0)
+    state = State.initial(model, v0, sph=False)
     ne = mesh.num_elements
     state.extra.update({
         "fem_stress": np.zeros((ne, 3, 3)),

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import get_thread_id, njit, prange
 
 from ..constitutive.failure import KEEP
 from ..constitutive.ice import advance_particle_stress
@@ -39,7 +39,9 @@ def element_pass(x, v, conn, failed, stress, eps_p, e_int, e_plastic, newly_fail
     J2, failure check - constitutive.ice), bulk viscosity, nodal forces fe[e] (8, 3) with
     hourglass control, characteristic length. An element that fails in this step is eroded
     at once: fe[e] = 0, stress zero, ``failed`` set (its stress work stays booked).
-    Eroded elements (failed at the start) contribute nothing."""
+    Eroded elements (failed at the start) contribute nothing.
+    xe, ve, b (T, 8, 3) and L (T, 3, 3) are one element's scratch per thread (T: numba's
+    thread count, indexed by get_thread_id): nothing in them outlives the element."""
     ne = conn.shape[0]
     c = mat[MAT_C]
     for e in prange(ne):
@@ -53,12 +55,13 @@ def element_pass(x, v, conn, failed, stress, eps_p, e_int, e_plastic, newly_fail
                 fe[e, a, 2] = 0.0
             length[e] = np.inf
             continue
+        t = get_thread_id()
         for a in range(8):
             n = conn[e, a]
             for i in range(3):
-                xe[e, a, i] = x[n, i]
-                ve[e, a, i] = v[n, i]
-        V = hex_gradient(xe[e], b[e])
+                xe[t, a, i] = x[n, i]
+                ve[t, a, i] = v[n, i]
+        V = hex_gradient(xe[t], b[t])
         vol[e] = V
         if V <= 0.0:
             # inverted element: erode it (no stress work booked for this step)
@@ -68,18 +71,18 @@ def element_pass(x, v, conn, failed, stress, eps_p, e_int, e_plastic, newly_fail
             continue
         rho = rho0 * vol0[e] / V
         density[e] = rho
-        velocity_gradient(ve[e], b[e], V, L[e])
-        trd = advance_particle_stress(e, stress, L[e], dt, V, eps_p, failed, mat, KEEP,
+        velocity_gradient(ve[t], b[t], V, L[t])
+        trd = advance_particle_stress(e, stress, L[t], dt, V, eps_p, failed, mat, KEEP,
                                       e_int, e_plastic, newly_failed)
         if newly_failed[e]:
             _erode(e, fe, stress, length)
             continue
-        le = characteristic_length(xe[e], V)
+        le = characteristic_length(xe[t], V)
         length[e] = le
         q = bulk_viscosity(trd, rho, c, le, q1, q2)
         bulk_power[e] = -q * trd * V
-        internal_force(stress[e], q, b[e], fe[e])
-        hg_power[e] = hourglass_force(xe[e], ve[e], b[e], V,
+        internal_force(stress[e], q, b[t], fe[e])
+        hg_power[e] = hourglass_force(xe[t], ve[t], b[t], V,
                                       hourglass_coefficient(q_hg, rho, c, V), fe[e])
 
 

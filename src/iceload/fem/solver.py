@@ -22,6 +22,7 @@ live element always leaves the contact.
 """
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ..contact.loops import record_structure_loads, sdf_arrays
@@ -53,10 +54,11 @@ class FEMSolver(PointKinematics):
         self.p_ext = np.zeros(n)
         self.p_contact = np.zeros(n)
         self._grid = sdf_arrays(structure)
-        self._xe = np.zeros((ne, 8, 3))
-        self._ve = np.zeros((ne, 8, 3))
-        self.b = np.zeros((ne, 8, 3))
-        self.L = np.zeros((ne, 3, 3))
+        threads = numba.config.NUMBA_NUM_THREADS     # element scratch, one set per thread
+        self._xe = np.zeros((threads, 8, 3))
+        self._ve = np.zeros((threads, 8, 3))
+        self.b = np.zeros((threads, 8, 3))
+        self.L = np.zeros((threads, 3, 3))
         self.volume = np.zeros(ne)
         self.length = np.full(ne, mesh.spacing)
         self.fe = np.zeros((ne, 8, 3))

@@ -27,10 +27,11 @@ class SDFGrid:
     gradient: np.ndarray     # (nx, ny, nz, 3) outward unit normal of the closest surface point
     face: np.ndarray         # (nx, ny, nz) int32, index into the merged face list
     band: float              # m
+    # a face-only grid (face_only=True) has distance (0, 0, 0) and gradient (0, 0, 0, 3)
 
     @property
     def shape(self):
-        return self.distance.shape
+        return self.face.shape
 
 
 def pseudo_normals(vertices: np.ndarray, faces: np.ndarray):
@@ -122,7 +123,10 @@ def _feature_normal(t, feature, fn, en, vn):
 
 
 @njit(cache=True)
-def _narrow_band(tri, fn, en, vn, origin, h, dims, band, d2best, dist, grad, face, face0):
+def _narrow_band(tri, fn, en, vn, origin, h, dims, band, d2best, dist, grad, face, face0,
+                 with_distance):
+    """Every node within ``band`` of a triangle: the closest one's index (face0 + t) into
+    ``face``, and if ``with_distance`` its signed distance and unit gradient."""
     band2 = band * band
     for t in range(tri.shape[0]):
         T = tri[t]
@@ -147,6 +151,9 @@ def _narrow_band(tri, fn, en, vn, origin, h, dims, band, d2best, dist, grad, fac
                     if dd >= d2best[i, j, k] or dd > band2:
                         continue
                     d2best[i, j, k] = dd
+                    face[i, j, k] = face0 + t
+                    if not with_distance:
+                        continue
                     n = _feature_normal(t, feat, fn, en, vn)
                     s = 1.0 if v0 * n[0] + v1 * n[1] + v2 * n[2] >= 0.0 else -1.0
                     r = math.sqrt(dd)
@@ -159,7 +166,6 @@ def _narrow_band(tri, fn, en, vn, origin, h, dims, band, d2best, dist, grad, fac
                         grad[i, j, k, 0] = n[0]
                         grad[i, j, k, 1] = n[1]
                         grad[i, j, k, 2] = n[2]
-                    face[i, j, k] = face0 + t
 
 
 @njit(cache=True)
@@ -188,15 +194,22 @@ def _union(dist, grad, face, d, g, f):
                         grad[i, j, k, a] = g[i, j, k, a]
 
 
-def build_sdf(components, lo, hi, spacing, band) -> SDFGrid:
+def build_sdf(components, lo, hi, spacing, band, face_only=False) -> SDFGrid:
     """Grid over the box [lo, hi] (m) with node spacing ``spacing``; ``components`` are
-    watertight trimesh meshes whose faces are numbered in order (as in their concatenation)."""
+    watertight trimesh meshes whose faces are numbered in order (as in their concatenation).
+    ``face_only``: the face map alone (one component only: no union without distances)."""
+    if face_only and len(components) != 1:
+        raise ValueError("a face-only grid is built for one component")
     lo = np.asarray(lo, dtype=np.float64)
     hi = np.asarray(hi, dtype=np.float64)
     dims = np.maximum(2, np.ceil((hi - lo) / spacing).astype(np.int64) + 1)
     shape = tuple(int(v) for v in dims)
-    dist = np.full(shape, np.inf)
-    grad = np.zeros(shape + (3,))
+    if face_only:
+        dist = np.zeros((0, 0, 0))
+        grad = np.zeros((0, 0, 0, 3))
+    else:
+        dist = np.full(shape, np.inf)
+        grad = np.zeros(shape + (3,))
     face = np.full(shape, -1, dtype=np.int32)
     face0 = 0
     for m in components:
@@ -211,8 +224,10 @@ def build_sdf(components, lo, hi, spacing, band) -> SDFGrid:
             g = np.zeros(shape + (3,))
             fi = np.full(shape, -1, dtype=np.int32)
         _narrow_band(np.ascontiguousarray(v[f]), fn, en, vn, lo, spacing, dims, band, d2, d, g,
-                     fi, face0)
-        _fill_far(d2, d, band)
+                     fi, face0, not face_only)
+        if not face_only:
+            _fill_far(d2, d, band)
+        del d2
         if len(components) > 1:
             _union(dist, grad, face, d, g, fi)
         face0 += len(f)
@@ -220,14 +235,28 @@ def build_sdf(components, lo, hi, spacing, band) -> SDFGrid:
 
 
 @njit(cache=True, inline="always")
+def nearest_face(origin, h, face, x0, x1, x2):
+    """The face index at the grid node nearest (x0, x1, x2); -1 outside the grid or the band.
+    Picks the same node as ``sample``."""
+    nx, ny, nz = face.shape
+    fx = (x0 - origin[0]) / h
+    fy = (x1 - origin[1]) / h
+    fz = (x2 - origin[2]) / h
+    if not (0.0 <= fx < nx - 1 and 0.0 <= fy < ny - 1 and 0.0 <= fz < nz - 1):
+        return -1
+    return face[int(fx + 0.5), int(fy + 0.5), int(fz + 0.5)]
+
+
+@njit(cache=True, inline="always")
 def sample(origin, h, dist, grad, face, x0, x1, x2):
     """Trilinear signed distance and normalised gradient at (x0, x1, x2), nearest node's face.
-    Outside the grid: (inf, 0, 0, 0, -1)."""
+    Outside the grid (or at a NaN coordinate): (inf, 0, 0, 0, -1)."""
     nx, ny, nz = dist.shape
     fx = (x0 - origin[0]) / h
     fy = (x1 - origin[1]) / h
     fz = (x2 - origin[2]) / h
-    if fx < 0.0 or fy < 0.0 or fz < 0.0 or fx >= nx - 1 or fy >= ny - 1 or fz >= nz - 1:
+    # written so that a NaN coordinate (a blown-up particle) is outside too
+    if not (0.0 <= fx < nx - 1 and 0.0 <= fy < ny - 1 and 0.0 <= fz < nz - 1):
         return np.inf, 0.0, 0.0, 0.0, -1
     i = int(fx)
     j = int(fy)

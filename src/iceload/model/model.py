@@ -78,9 +78,12 @@ class State:
     extra: dict = field(default_factory=dict)   # formulation-owned arrays (allocate())
 
     @classmethod
-    def initial(cls, model: Model, velocity: np.ndarray) -> "State":
+    def initial(cls, model: Model, velocity: np.ndarray, sph: bool = True) -> "State":
+        """The state at t = 0. ``sph`` False (FEM nodes): correction, corrected_stress,
+        velocity_gradient and art_stress, which only the SPH passes use, are (0, 3, 3)."""
         n = model.num_particles
-        eye = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        m = n if sph else 0
+        eye = np.broadcast_to(np.eye(3), (m, 3, 3)).copy()
         return cls(t=0.0, step=0,
                    position=model.position0.copy(),
                    velocity=np.ascontiguousarray(np.broadcast_to(velocity, (n, 3)).copy()),
@@ -89,8 +92,8 @@ class State:
                    plastic_strain=np.zeros(n),
                    failed=np.zeros(n, dtype=np.uint8),
                    correction=eye,
-                   corrected_stress=np.zeros((n, 3, 3)),
-                   velocity_gradient=np.zeros((n, 3, 3)),
+                   corrected_stress=np.zeros((m, 3, 3)),
+                   velocity_gradient=np.zeros((m, 3, 3)),
                    volume=model.mass / model.density0,
                    acceleration=np.zeros((n, 3)),
                    contact_force=np.zeros((n, 3)),
@@ -100,4 +103,4 @@ class State:
                    plastic_work=np.zeros(n),
                    newly_failed=np.zeros(n, dtype=np.uint8),
                    visc_power=np.zeros(n),
-                   art_stress=np.zeros((n, 3, 3)))
+                   art_stress=np.zeros((m, 3, 3)))

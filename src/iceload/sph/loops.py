@@ -196,6 +196,7 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
         vi2 = v[i, 2]
         rhoi = rho[i]
         if art_eps > 0.0:
+            f0 = f1 = f2 = 0.0      # sum_j f_ij e_ij, for R_i
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
@@ -208,13 +209,19 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
                 t1 += dt1
                 t2 += dt2
                 f = mass[j] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, bits)
-                b0 += db0 + f * ((R[i, 0, 0] + R[j, 0, 0]) * e0 + (R[i, 0, 1] + R[j, 0, 1]) * e1
-                                 + (R[i, 0, 2] + R[j, 0, 2]) * e2)
-                b1 += db1 + f * ((R[i, 1, 0] + R[j, 1, 0]) * e0 + (R[i, 1, 1] + R[j, 1, 1]) * e1
-                                 + (R[i, 1, 2] + R[j, 1, 2]) * e2)
-                b2 += db2 + f * ((R[i, 2, 0] + R[j, 2, 0]) * e0 + (R[i, 2, 1] + R[j, 2, 1]) * e1
-                                 + (R[i, 2, 2] + R[j, 2, 2]) * e2)
+                fe0 = f * e0
+                fe1 = f * e1
+                fe2 = f * e2
+                f0 += fe0
+                f1 += fe1
+                f2 += fe2
+                b0 += db0 + R[j, 0, 0] * fe0 + R[j, 0, 1] * fe1 + R[j, 0, 2] * fe2
+                b1 += db1 + R[j, 1, 0] * fe0 + R[j, 1, 1] * fe1 + R[j, 1, 2] * fe2
+                b2 += db2 + R[j, 2, 0] * fe0 + R[j, 2, 1] * fe1 + R[j, 2, 2] * fe2
                 pv += dpv
+            b0 += R[i, 0, 0] * f0 + R[i, 0, 1] * f1 + R[i, 0, 2] * f2
+            b1 += R[i, 1, 0] * f0 + R[i, 1, 1] * f1 + R[i, 1, 2] * f2
+            b2 += R[i, 2, 0] * f0 + R[i, 2, 1] * f1 + R[i, 2, 2] * f2
         else:
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,

@@ -10,6 +10,14 @@ was cut), or when some particle moved more than SUPPORT_SKIN h / 2 since its las
 pair closer than the support can then be missing. Pairs in the list beyond the support add
 exactly zero (W and dW/dr vanish there), so the sums do not depend on when it was built.
 
+Pairs at the support itself (|r - support| < SUPPORT_TIE support: on a cubic lattice with
+h = 1.5 dx or h = dx a whole shell of neighbours, 30 a particle for 2h = 3 dx) are left out of
+the list and kept apart, at the end of each particle's slots (``tie_n`` of them): their kernel
+value and gradient are below float64's resolution of the sums (both kernels: |dW/dr| falls
+as (support - r)^2, here below 1e-17 of its largest value), yet carrying them would make a
+lattice's pair sums a third dearer. While the list is kept, each step checks these pairs
+alone; when one of them has come closer than the band, the list is rebuilt and it is in.
+
 Why: with the list the pair loops need no distance test, and a loop with neither a branch nor
 a store is vectorised by LLVM (gathers, packed square roots and divisions; sph/loops.py).
 The test-and-compact fill is itself a branchy scalar loop over the Verlet list, which costs
@@ -23,15 +31,21 @@ from numba import njit, prange
 from ..neighbors.verlet import max_displacement
 
 SUPPORT_SKIN = 0.02        # fraction of h: about 6 % more pairs than the support holds
+SUPPORT_TIE = 1e-9         # relative half-width of the band at the support left out of the list
 
 
 @njit(cache=True, parallel=True)
-def fill_support_list(x, offsets, indices, skip, radius, positive, pair_j, pair_n):
+def fill_support_list(x, offsets, indices, skip, radius, tie_lo, tie_hi, positive, pair_j,
+                      pair_n, tie_n):
     """pair_j/pair_n of every particle i: the Verlet entries j with |x_i - x_j| < radius, j not
-    skipped (and r > 0 if ``positive``); none for a skipped i."""
+    skipped (and r > 0 if ``positive``), except those with tie_lo <= r < tie_hi; these are put
+    at the end of i's slots, tie_n[i] of them. None for a skipped i."""
     r2max = radius * radius
+    r2lo = tie_lo * tie_lo
+    r2hi = tie_hi * tie_hi
     for i in prange(x.shape[0]):
         k = offsets[i]
+        t = offsets[i + 1]
         if not skip[i]:
             xi0 = x[i, 0]
             xi1 = x[i, 1]
@@ -43,9 +57,35 @@ def fill_support_list(x, offsets, indices, skip, radius, positive, pair_j, pair_
                 d2 = xi2 - x[j, 2]
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
                 if r2 < r2max and not skip[j] and (r2 > 0.0 or not positive):
-                    pair_j[k] = j
-                    k += 1
+                    if r2lo <= r2 < r2hi:
+                        t -= 1
+                        pair_j[t] = j
+                    else:
+                        pair_j[k] = j
+                        k += 1
         pair_n[i] = k - offsets[i]
+        tie_n[i] = offsets[i + 1] - t
+
+
+@njit(cache=True, parallel=True)
+def ties_entered(x, offsets, pair_j, tie_n, tie_lo):
+    """How many of the set-apart pairs (the last tie_n[i] slots of each i) are now closer than
+    ``tie_lo``."""
+    r2lo = tie_lo * tie_lo
+    count = 0
+    for i in prange(x.shape[0]):
+        xi0 = x[i, 0]
+        xi1 = x[i, 1]
+        xi2 = x[i, 2]
+        c = 0
+        for p in range(offsets[i + 1] - tie_n[i], offsets[i + 1]):
+            j = pair_j[p]
+            d0 = xi0 - x[j, 0]
+            d1 = xi1 - x[j, 1]
+            d2 = xi2 - x[j, 2]
+            c += d0 * d0 + d1 * d1 + d2 * d2 < r2lo
+        count += c
+    return count
 
 
 @njit(cache=True)
@@ -70,10 +110,14 @@ class SupportList:
                  positive: bool = True):
         self.skin = SUPPORT_SKIN * h if moving else 0.0
         self.radius = support + self.skin
+        self.tie_lo = support * (1.0 - SUPPORT_TIE)
+        self.tie_hi = support * (1.0 + SUPPORT_TIE)
         self.moving = moving
         self.positive = positive
         self.pair_n = np.zeros(num_particles, dtype=np.int64)
         self.pair_j = np.empty(0, dtype=np.int32)
+        self.tie_n = np.zeros(num_particles, dtype=np.int64)
+        self.ties = 0                 # pairs set apart at the support in the last build
         self.reference_position = np.zeros((num_particles, 3))
         self.builds = 0
         self._indices = None          # the Verlet list's index array of the last build
@@ -83,12 +127,15 @@ class SupportList:
         skip_changed = _mask_changed(skip, self._skip)
         if (nlist.indices is not self._indices or skip_changed
                 or (self.moving and max_displacement(x, self.reference_position)
-                    > 0.5 * self.skin)):
+                    > 0.5 * self.skin)
+                or (self.moving and self.ties
+                    and ties_entered(x, nlist.offsets, self.pair_j, self.tie_n, self.tie_lo))):
             need = nlist.indices.shape[0]
             if self.pair_j.shape[0] < need:
                 self.pair_j = np.empty(int(need * 1.25) + 16, dtype=np.int32)
-            fill_support_list(x, nlist.offsets, nlist.indices, skip, self.radius,
-                              self.positive, self.pair_j, self.pair_n)
+            fill_support_list(x, nlist.offsets, nlist.indices, skip, self.radius, self.tie_lo,
+                              self.tie_hi, self.positive, self.pair_j, self.pair_n, self.tie_n)
+            self.ties = int(self.tie_n.sum())
             self.reference_position[:] = x
             self._indices = nlist.indices
             self.builds += 1

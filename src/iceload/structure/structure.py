@@ -117,7 +117,9 @@ def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
     b_hi = np.max([m.bounds[1] for m in geometry.components], axis=0) + margin
     lo = np.maximum(lo, b_lo)
     hi = np.maximum(np.minimum(hi, b_hi), lo + dx)
-    sdf = build_sdf(geometry.components, lo, hi, case.contact.sdf_resolution * dx, band)
+    # the exact column's distance is analytic: its grid holds the face map alone
+    sdf = build_sdf(geometry.components, lo, hi, case.contact.sdf_resolution * dx, band,
+                    face_only=geometry.analytic_cylinder)
     cls = BeamStructure if case.structure.model.value == "beam" else RigidStructure
     return cls(case, geometry, sdf, dim)
 
