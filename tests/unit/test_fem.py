@@ -197,7 +197,7 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     the same (elastic) stress in every element, and no hourglass power. (L is per-thread
     scratch: what each thread's last element left in it.)"""
     import numba
-    from iceload.fem.loops import element_pass
+    from iceload.fem.loops import SCRATCH_STRIDE, element_pass
     from iceload.model.materials import IceMaterial
     case = load_case("demo", {"ice.material.yield_stress": 1e12,
                               "ice.failure.max_principal_stress": 1e30,
@@ -210,7 +210,7 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     z3 = lambda *s: np.zeros((ne,) + s)  # noqa: E731
     failed = np.zeros(ne, dtype=np.uint8)
     stress, fe = z3(3, 3), z3(8, 3)
-    threads = numba.config.NUMBA_NUM_THREADS
+    threads = SCRATCH_STRIDE * numba.config.NUMBA_NUM_THREADS
     scratch = lambda *s: np.full((threads,) + s, np.nan)  # noqa: E731
     L = scratch(3, 3)
     hg, bulk = z3(), z3()

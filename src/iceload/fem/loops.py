@@ -17,6 +17,10 @@ from ..model.materials import MAT_C
 from .elements import (bulk_viscosity, characteristic_length, hex_gradient, hourglass_coefficient,
                        hourglass_force, internal_force, velocity_gradient)
 
+# Rows between two threads' element scratch: far enough that no cache line is shared (with
+# adjacent rows, false sharing made the element pass twice as slow on 2 threads).
+SCRATCH_STRIDE = 8
+
 
 @njit(cache=True, inline="always")
 def _erode(e, fe, stress, length):
@@ -40,8 +44,9 @@ def element_pass(x, v, conn, failed, stress, eps_p, e_int, e_plastic, newly_fail
     hourglass control, characteristic length. An element that fails in this step is eroded
     at once: fe[e] = 0, stress zero, ``failed`` set (its stress work stays booked).
     Eroded elements (failed at the start) contribute nothing.
-    xe, ve, b (T, 8, 3) and L (T, 3, 3) are one element's scratch per thread (T: numba's
-    thread count, indexed by get_thread_id): nothing in them outlives the element."""
+    xe, ve, b (T, 8, 3) and L (T, 3, 3), T = SCRATCH_STRIDE x numba's thread count, are one
+    element's scratch per thread (row SCRATCH_STRIDE x get_thread_id()): nothing in them
+    outlives the element."""
     ne = conn.shape[0]
     c = mat[MAT_C]
     for e in prange(ne):
@@ -55,7 +60,7 @@ def element_pass(x, v, conn, failed, stress, eps_p, e_int, e_plastic, newly_fail
                 fe[e, a, 2] = 0.0
             length[e] = np.inf
             continue
-        t = get_thread_id()
+        t = get_thread_id() * SCRATCH_STRIDE
         for a in range(8):
             n = conn[e, a]
             for i in range(3):

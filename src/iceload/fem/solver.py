@@ -29,7 +29,7 @@ from ..contact.loops import record_structure_loads, sdf_arrays
 from ..simulation.integrator import drift
 from ..simulation.points import PointKinematics
 from .builder import build_fem
-from .loops import element_pass, min_live, node_pass, remove_eroded_mass
+from .loops import SCRATCH_STRIDE, element_pass, min_live, node_pass, remove_eroded_mass
 
 
 class _NoNeighbors:
@@ -54,11 +54,11 @@ class FEMSolver(PointKinematics):
         self.p_ext = np.zeros(n)
         self.p_contact = np.zeros(n)
         self._grid = sdf_arrays(structure)
-        threads = numba.config.NUMBA_NUM_THREADS     # element scratch, one set per thread
-        self._xe = np.zeros((threads, 8, 3))
-        self._ve = np.zeros((threads, 8, 3))
-        self.b = np.zeros((threads, 8, 3))
-        self.L = np.zeros((threads, 3, 3))
+        rows = SCRATCH_STRIDE * numba.config.NUMBA_NUM_THREADS   # element scratch, per thread
+        self._xe = np.zeros((rows, 8, 3))
+        self._ve = np.zeros((rows, 8, 3))
+        self.b = np.zeros((rows, 8, 3))
+        self.L = np.zeros((rows, 3, 3))
         self.volume = np.zeros(ne)
         self.length = np.full(ne, mesh.spacing)
         self.fe = np.zeros((ne, 8, 3))
