@@ -40,6 +40,10 @@ def _parser() -> argparse.ArgumentParser:
                     help="symmetric total_lagrangian mls fem (default: all)")
     pa.add_argument("--shapes", nargs="+", default=None,
                     help="smooth pyramids ring (default: all)")
+    pa.add_argument("--sensitivity", nargs="*", default=None, metavar="VARIANT",
+                    help="then re-run the formulations that differ from the study with one "
+                         "suspect changed at a time: failed-remove penalty-x4 penalty-x0.25 "
+                         "spacing-x0.67 (no names: all)")
     where = pa.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,
                        help="local Dask worker processes, one run each (default 2)")
@@ -102,15 +106,20 @@ def _cmd_verify(args) -> int:
 
 def _cmd_paper(args) -> int:
     from .config import load_case, parse_override
-    from .studies.paper import plan, run_paper
+    from .studies.paper import SENSITIVITY, plan, run_paper
     overrides = dict(parse_override(s) for s in args.overrides)
+    sensitivity = () if args.sensitivity is None else (args.sensitivity or list(SENSITIVITY))
+    for name in sensitivity:
+        if name not in SENSITIVITY:
+            raise CaseError(f"--sensitivity {name!r}: allowed {', '.join(SENSITIVITY)}")
     if args.workers is not None and args.workers < 1:
         raise CaseError(f"--workers = {args.workers}: must be >= 1")
     for spec in plan(args.shapes, args.methods, overrides)[:1]:
         load_case(f"paper-{spec.shape}", overrides)   # a bad override fails here, exit 2
     outcomes, report = run_paper(args.out, args.shapes, args.methods, overrides,
                                  args.workers, args.scheduler,
-                                 progress=lambda line: print(line, flush=True))
+                                 progress=lambda line: print(line, flush=True),
+                                 sensitivity=sensitivity)
     bad = [o for o in outcomes if not o.ok]
     print(f"{len(outcomes) - len(bad)} of {len(outcomes)} runs finished; report: {report}")
     return 0 if not bad else 1

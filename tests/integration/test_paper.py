@@ -59,3 +59,28 @@ def test_second_call_reuses_finished_runs(study):
 def test_paper_cli_rejects_unknown_shape(capsys):
     assert main(["paper", "--shapes", "cone"]) == 2
     assert "cone" in capsys.readouterr().err
+
+
+def test_sensitivity_runs_go_to_their_own_folders_and_into_the_report(study):
+    """A variant's runs (as sensitivity_plan makes them) run beside the study's, in
+    sensitivity/<variant>/, are reused on a second call, and fill the report's section."""
+    from iceload.studies.paper import SENSITIVITY
+    out, specs, _, outcomes = study
+    v = SENSITIVITY["penalty-x4"]
+    items = tuple(sorted({**TINY, "contact.penalty_scale": 4.0}.items()))
+    extra = [RunSpec(sh, "symmetric", items, v.name) for sh in ("smooth", "ring")]
+    got = execute(extra, out, workers=2, progress=lambda s: None)
+    for o in got:
+        assert o.status == "completed", o.message
+        summary = json.loads((out / "sensitivity" / v.name / f"{o.spec.shape}-symmetric"
+                              / "summary.json").read_text())
+        assert summary["peak_horizontal_force"] > 0
+    assert [o.status for o in execute(extra, out, workers=1, progress=lambda s: None)] == \
+        ["reused", "reused"]
+    report = write_report(out, outcomes + got, TINY, 1.0).read_text()
+    section = report.split("## Sensitivity runs")[1].split("## Discussion")[0]
+    row = [r for r in section.splitlines() if r.startswith("| contact 4x stiffer")]
+    assert len(row) == 1 and "ring" in row[0] and "%" in row[0]
+    # the study's own table is still the study's runs only
+    table = report.split("## Table 3")[1].split("## Runs")[0]
+    assert "sensitivity" not in table

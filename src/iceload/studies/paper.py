@@ -7,6 +7,13 @@ a completed ``summary.json`` and the same resolved ``case.toml`` is reused, not 
 ``LocalCluster`` of single-threaded worker processes (``workers``), or to an existing scheduler
 (``scheduler = "tcp://host:port"``), one task per run; a run that fails is reported with its
 message and does not stop the others.
+
+Sensitivity runs (``sensitivity``: names from SENSITIVITY): where a formulation's add-ons do
+not move the load the way the study's do, the suspects are varied one at a time (the
+failed-particle model, the contact stiffness, the resolution), each variant a second set of
+runs of that formulation (all shapes of the study, the same overrides plus the variant's) in
+``<out>/sensitivity/<variant>/<shape>-<method>``. Formulations that agree with the study are
+not re-run. The report's discussion says which variant moves the direction and by how much.
 """
 from __future__ import annotations
 
@@ -30,16 +37,71 @@ STUDY_TABLE3 = {
 }
 
 
+SPH_METHODS = ("symmetric", "total_lagrangian", "mls")
+ADDONS = ("pyramids", "ring")
+
+
+def direction(ratios):
+    """'lower', 'raise' or 'mixed' for the add-ons' loads relative to the smooth column."""
+    if not ratios:
+        return None
+    if all(r < 1.0 for r in ratios):
+        return "lower"
+    if all(r > 1.0 for r in ratios):
+        return "raise"
+    return "mixed"
+
+
+# what the study's add-ons do to each formulation's load (Table 3)
+STUDY_DIRECTION = {m: direction([STUDY_TABLE3[(s, m)] / STUDY_TABLE3[("smooth", m)]
+                                 for s in ADDONS]) for m in METHODS}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One sensitivity run set: ``key`` set to ``value``, or to ``factor`` x the base run's."""
+    name: str                      # folder under <out>/sensitivity/
+    label: str                     # for the report
+    suspect: str                   # the suspect of the discussion it tests
+    key: str
+    value: object = None
+    factor: float | None = None
+    methods: tuple = METHODS       # the formulations the key means something for
+
+    def overrides(self, base_case) -> dict:
+        if self.factor is None:
+            return {self.key: self.value}
+        v = base_case
+        for part in self.key.split("."):
+            v = getattr(v, part)
+        return {self.key: float(v) * self.factor}
+
+
+SENSITIVITY = {v.name: v for v in (
+    Variant("failed-remove", "failed particles removed", "the failed-particle model",
+            "method.failed_particles", value="remove", methods=SPH_METHODS),
+    Variant("penalty-x4", "contact 4x stiffer", "the contact stiffness",
+            "contact.penalty_scale", factor=4.0),
+    Variant("penalty-x0.25", "contact 4x softer", "the contact stiffness",
+            "contact.penalty_scale", factor=0.25),
+    Variant("spacing-x0.67", "spacing 2/3 of the base", "the resolution", "ice.spacing",
+            factor=2.0 / 3.0),
+)}
+
+
 @dataclass(frozen=True)
 class RunSpec:
-    """One cell of the table: a shape, a method and the overrides applied to the case."""
+    """One cell of the table: a shape, a method and the overrides applied to the case;
+    ``group``: the sensitivity variant it belongs to ('' for the study itself)."""
     shape: str
     method: str
     overrides: tuple = ()          # ((key, value), ...), hashable for Dask
+    group: str = ""
 
     @property
     def name(self) -> str:
-        return f"{self.shape}-{self.method}"
+        cell = f"{self.shape}-{self.method}"
+        return f"sensitivity/{self.group}/{cell}" if self.group else cell
 
     def case(self):
         from ..config.loader import load_case
@@ -73,6 +135,53 @@ def plan(shapes=None, methods=None, overrides=None) -> list[RunSpec]:
             raise CaseError(f"--methods {m!r}: allowed {', '.join(METHODS)}")
     items = tuple(sorted((overrides or {}).items()))
     return [RunSpec(s, m, items) for s in shapes for m in methods]
+
+
+def peak(outcome):
+    """The run's maximum horizontal support reaction (N), None if it did not finish."""
+    return outcome.summary.get("peak_horizontal_force") if outcome and outcome.ok else None
+
+
+def addon_shares(cells, method):
+    """{add-on shape: its peak / the smooth column's} for ``method`` over ``cells``
+    ({(shape, method): outcome}); empty without a finished smooth run."""
+    p0 = peak(cells.get(("smooth", method)))
+    if not p0:
+        return {}
+    return {sh: peak(cells.get((sh, method))) / p0 for sh in ADDONS
+            if peak(cells.get((sh, method)))}
+
+
+def differing_methods(outcomes):
+    """The formulations whose add-ons move the peak load another way than the study's."""
+    cells = {(o.spec.shape, o.spec.method): o for o in outcomes if not o.spec.group}
+    out = []
+    for m in METHODS:
+        shares = addon_shares(cells, m)
+        if shares and direction(list(shares.values())) != STUDY_DIRECTION[m]:
+            out.append(m)
+    return out
+
+
+def sensitivity_plan(names, outcomes, overrides=None) -> list[RunSpec]:
+    """The variant runs for the formulations of ``outcomes`` that differ from the study:
+    every shape of the study for each, the study's overrides plus the variant's."""
+    unknown = [n for n in names if n not in SENSITIVITY]
+    if unknown:
+        from ..errors import CaseError
+        raise CaseError(f"--sensitivity {unknown[0]!r}: allowed {', '.join(SENSITIVITY)}")
+    methods = differing_methods(outcomes)
+    shapes = [s for s in SHAPES if any(o.spec.shape == s for o in outcomes)]
+    if not methods or "smooth" not in shapes:
+        return []
+    base = RunSpec("smooth", methods[0], tuple(sorted((overrides or {}).items()))).case()
+    specs = []
+    for n in names:
+        v = SENSITIVITY[n]
+        items = tuple(sorted({**(overrides or {}), **v.overrides(base)}.items()))
+        specs += [RunSpec(s, m, items, v.name) for m in methods if m in v.methods
+                  for s in shapes]
+    return specs
 
 
 def reusable(spec: RunSpec, run_dir: Path):
@@ -170,11 +279,20 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
 
 
 def run_paper(out_dir="results/paper", shapes=None, methods=None, overrides=None,
-              workers: int = 2, scheduler: str | None = None, progress=print):
-    """Plan, execute and report; returns (outcomes, path of report.md)."""
+              workers: int = 2, scheduler: str | None = None, progress=print,
+              sensitivity=()):
+    """Plan, execute and report, then the sensitivity runs (names from SENSITIVITY) of the
+    formulations that differ from the study and the report again; returns (outcomes with
+    the sensitivity runs after the study's, path of report.md)."""
     from .report import write_report
     t0 = time.perf_counter()
     specs = plan(shapes, methods, overrides)
     outcomes = execute(specs, out_dir, workers, scheduler, progress=progress)
     report = write_report(out_dir, outcomes, overrides or {}, time.perf_counter() - t0)
+    extra = sensitivity_plan(list(sensitivity), outcomes, overrides) if sensitivity else []
+    if extra:
+        progress(f"sensitivity: {len(extra)} runs for "
+                 f"{', '.join(differing_methods(outcomes))}")
+        outcomes = outcomes + execute(extra, out_dir, workers, scheduler, progress=progress)
+        report = write_report(out_dir, outcomes, overrides or {}, time.perf_counter() - t0)
     return outcomes, report

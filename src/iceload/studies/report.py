@@ -5,37 +5,30 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .paper import METHODS, SHAPES, STUDY_TABLE3
+from .paper import (ADDONS, METHODS, SENSITIVITY, SHAPES, STUDY_DIRECTION, STUDY_TABLE3,
+                    addon_shares, direction, peak)
 
 LABEL = {"symmetric": "symmetric", "total_lagrangian": "total Lagrangian", "mls": "MLS",
          "fem": "FEM"}
-STUDY_READING = {"symmetric": "raise", "total_lagrangian": "lower", "mls": "lower",
-                 "fem": "mixed"}   # the study: +155/+36 % sym... see _direction
 FIRST_CONTACT = 0.1     # s: a peak before this is the first-contact spike
 
 
-def _peak(o):
-    return o.summary.get("peak_horizontal_force") if o and o.ok else None
+_peak = peak
 
 
 def _mn(x):
     return f"{x / 1e6:.3f}" if x is not None and math.isfinite(x) else "–"
 
 
-def _direction(ratios):
-    """'lower', 'raise' or 'mixed' for the add-ons' loads relative to the smooth column."""
-    if not ratios:
-        return None
-    if all(r < 1.0 for r in ratios):
-        return "lower"
-    if all(r > 1.0 for r in ratios):
-        return "raise"
-    return "mixed"
-
-
 def write_report(out_dir, outcomes, overrides, wall_time_s) -> Path:
     out = Path(out_dir)
-    cells = {(o.spec.shape, o.spec.method): o for o in outcomes}
+    variants = {}                 # variant name -> {(shape, method): outcome}
+    for o in outcomes:
+        if o.spec.group:
+            variants.setdefault(o.spec.group, {})[(o.spec.shape, o.spec.method)] = o
+    outcomes = [o for o in outcomes if not o.spec.group] + [
+        o for o in outcomes if o.spec.group]
+    cells = {(o.spec.shape, o.spec.method): o for o in outcomes if not o.spec.group}
     shapes = [s for s in SHAPES if any(k[0] == s for k in cells)]
     methods = [m for m in METHODS if any(k[1] == m for k in cells)]
     lines = ["# iceload paper: the study redone", ""]
@@ -44,7 +37,8 @@ def write_report(out_dir, outcomes, overrides, wall_time_s) -> Path:
     lines += _runs(outcomes)
     lines += _references(outcomes)
     lines += _figures(out, cells, shapes, methods)
-    lines += _discussion(cells, shapes, methods)
+    lines += _sensitivity(cells, variants)
+    lines += _discussion(cells, shapes, methods, variants)
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -199,29 +193,70 @@ def _figures(out: Path, cells, shapes, methods):
     return lines + [""]
 
 
-STUDY_SAYS = {m: _direction([STUDY_TABLE3[(s, m)] / STUDY_TABLE3[("smooth", m)]
-                             for s in ("pyramids", "ring")]) for m in METHODS}
+def _shares_text(shares):
+    return ", ".join(f"{sh} {100 * r:.0f} %" for sh, r in shares.items()) or "–"
 
 
-def _discussion(cells, shapes, methods):
+def _sensitivity(cells, variants):
+    if not variants:
+        return []
+    lines = ["## Sensitivity runs", "",
+             "The formulations whose add-ons do not move the load as the study's do, re-run "
+             "with one suspect changed at a time (the other keys as above).", "",
+             "| variant | formulation | smooth (MN) | add-ons' share | add-ons | study |",
+             "|---|---|---|---|---|---|"]
+    for name, vcells in variants.items():
+        v = SENSITIVITY[name]
+        for m in METHODS:
+            if not any(k[1] == m for k in vcells):
+                continue
+            shares = addon_shares(vcells, m)
+            base = addon_shares(cells, m)
+            lines.append(f"| {v.label} | {LABEL[m]} | {_mn(_peak(vcells.get(('smooth', m))))} | "
+                         f"{_shares_text(shares)} (base: {_shares_text(base)}) | "
+                         f"{direction(list(shares.values())) or '–'} | {STUDY_DIRECTION[m]} |")
+    return lines + [""]
+
+
+def _variant_findings(m, cells, variants):
+    """Sentences on what each variant did to formulation m's add-on shares."""
+    base = addon_shares(cells, m)
+    out = []
+    for name, vcells in variants.items():
+        v = SENSITIVITY[name]
+        shares = addon_shares(vcells, m)
+        if not shares or not base:
+            if any(k[1] == m for k in vcells):
+                out.append(f"with {v.label} the runs did not finish")
+            continue
+        d = direction(list(shares.values()))
+        moved = max(abs(shares[sh] - base[sh]) for sh in shares if sh in base) if any(
+            sh in base for sh in shares) else float("nan")
+        turn = ("turns to the study's" if d == STUDY_DIRECTION[m] else
+                "stays" if d == direction(list(base.values())) else "changes but not to the study's")
+        out.append(f"with {v.label} ({v.suspect}) the add-ons {d} it ({_shares_text(shares)}; "
+                   f"shares moved by up to {100 * moved:.0f} points): the direction {turn}")
+    return out
+
+
+def _discussion(cells, shapes, methods, variants=None):
+    variants = variants or {}
     lines = ["## Discussion (generated from the numbers above)", ""]
     for m in methods:
         p0 = _peak(cells.get(("smooth", m)))
-        ratios = {sh: _peak(cells.get((sh, m))) / p0 for sh in shapes
-                  if sh != "smooth" and p0 and _peak(cells.get((sh, m)))}
+        ratios = {sh: r for sh, r in addon_shares(cells, m).items() if sh in shapes}
         if not p0 or not ratios:
             lines.append(f"- **{LABEL[m]}**: not enough finished runs to compare the add-ons "
                          "with the smooth column.")
             continue
-        ours = _direction(list(ratios.values()))
-        study = STUDY_SAYS[m]
-        shares = ", ".join(f"{sh} {100 * r:.0f} %" for sh, r in ratios.items())
+        ours = direction(list(ratios.values()))
+        study = STUDY_DIRECTION[m]
         verdict = ("reproduces" if ours == study else "does not reproduce")
         theirs = ", ".join(f"{sh} {100 * STUDY_TABLE3[(sh, m)] / STUDY_TABLE3[('smooth', m)]:.0f} %"
-                           for sh in ("pyramids", "ring"))
-        text = (f"- **{LABEL[m]}**: the add-ons {ours} the peak load ({shares} of the smooth "
-                f"column); the study's add-ons {study} it ({theirs}): ours {verdict} the "
-                "study's direction.")
+                           for sh in ADDONS)
+        text = (f"- **{LABEL[m]}**: the add-ons {ours} the peak load ({_shares_text(ratios)} of "
+                f"the smooth column); the study's add-ons {study} it ({theirs}): ours {verdict} "
+                "the study's direction.")
         o0 = cells[("smooth", m)]
         t0 = o0.summary.get("time_of_peak", float("nan"))
         if t0 < FIRST_CONTACT:
@@ -233,9 +268,19 @@ def _discussion(cells, shapes, methods):
         text += (f" Smooth column: ours {_mn(p0)} MN against the study's {_mn(st)} MN "
                  f"({100 * (p0 / st - 1):+.0f} %); failed particles "
                  f"{100 * o0.summary.get('failed_fraction', float('nan')):.1f} %.")
+        found = _variant_findings(m, cells, variants)
+        if found:
+            text += " Sensitivity: " + "; ".join(found) + "."
+            turned = [SENSITIVITY[n].suspect for n, vc in variants.items()
+                      if direction(list(addon_shares(vc, m).values())) == study
+                      and addon_shares(vc, m)]
+            text += (f" So {' and '.join(sorted(set(turned)))} can account for the difference."
+                     if turned else " None of the suspects varied here accounts for the "
+                     "difference on its own.")
         lines.append(text)
     lines += ["", "Where ours differ from the study, the suspects are (each a case key, to vary "
-              "with `--set`): the failed-particle model (`method.failed_particles`), the "
-              "resolution (`ice.spacing`), the contact stiffness (`contact.penalty_scale`) and "
-              "the add-on geometry that the study does not give."]
+              "with `--set`, or all at once with `iceload paper --sensitivity`): the "
+              "failed-particle model (`method.failed_particles`), the resolution "
+              "(`ice.spacing`), the contact stiffness (`contact.penalty_scale`) and the add-on "
+              "geometry that the study does not give."]
     return lines

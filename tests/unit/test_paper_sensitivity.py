@@ -1,0 +1,82 @@
+"""Sensitivity runs of ``iceload paper``: which formulations are re-run, with what, and what
+the generated discussion concludes, on hand-made outcomes (no simulation)."""
+import pytest
+
+from iceload.errors import CaseError
+from iceload.studies.paper import (SENSITIVITY, STUDY_DIRECTION, RunOutcome, RunSpec,
+                                   differing_methods, direction, sensitivity_plan)
+from iceload.studies.report import _discussion, _sensitivity
+
+BASE = {"ice.spacing": 0.25}
+
+
+def outcome(shape, method, peak_mn, group=""):
+    summary = {"peak_horizontal_force": peak_mn * 1e6, "time_of_peak": 0.5,
+               "mean_horizontal_force": 0.5 * peak_mn * 1e6, "failed_fraction": 0.01}
+    return RunOutcome(RunSpec(shape, method, tuple(BASE.items()), group), "completed", summary)
+
+
+def study(peaks, group=""):
+    """peaks: {method: (smooth, pyramids, ring)} in MN."""
+    return [outcome(sh, m, p, group) for m, ps in peaks.items()
+            for sh, p in zip(("smooth", "pyramids", "ring"), ps)]
+
+
+def test_study_directions_from_table3():
+    # Table 3 of the study: symmetric 8.034 and 4.283 against 3.152 MN smooth (raise),
+    # TL 0.744 and 0.754 against 2.812 (lower), MLS 1.062 / 1.032 against 3.597 (lower),
+    # FEM 11.53 / 5.792 against 7.419 (one above, one below: mixed)
+    assert STUDY_DIRECTION == {"symmetric": "raise", "total_lagrangian": "lower",
+                               "mls": "lower", "fem": "mixed"}
+    assert direction([0.9, 1.1]) == "mixed" and direction([]) is None
+
+
+def test_only_the_differing_formulations_are_rerun_with_the_variant_applied():
+    # symmetric lowers (study raises) and MLS agrees (lowers); FEM raises (study mixed)
+    base = study({"symmetric": (3.0, 2.0, 2.5), "mls": (3.0, 1.0, 1.5),
+                  "fem": (7.0, 8.0, 9.0)})
+    assert differing_methods(base) == ["symmetric", "fem"]
+    specs = sensitivity_plan(["penalty-x4", "failed-remove"], base, BASE)
+    names = {s.name for s in specs}
+    # penalty for both differing methods, failed-particle mode for SPH only (not FEM)
+    assert names == {f"sensitivity/penalty-x4/{sh}-{m}" for m in ("symmetric", "fem")
+                     for sh in ("smooth", "pyramids", "ring")} | {
+        f"sensitivity/failed-remove/{sh}-symmetric" for sh in ("smooth", "pyramids", "ring")}
+    pen = next(s for s in specs if s.group == "penalty-x4")
+    # the default penalty scale is 1.0: the variant sets 4.0 and keeps the study's overrides
+    assert dict(pen.overrides) == {"ice.spacing": 0.25, "contact.penalty_scale": 4.0}
+    sp = sensitivity_plan(["spacing-x0.67"], base, BASE)[0]
+    assert dict(sp.overrides)["ice.spacing"] == pytest.approx(0.25 * 2 / 3)
+    assert sp.case().ice.spacing == pytest.approx(1 / 6)
+    with pytest.raises(CaseError, match="bogus"):
+        sensitivity_plan(["bogus"], base, BASE)
+
+
+def test_nothing_to_rerun_when_every_formulation_agrees():
+    base = study({"symmetric": (3.0, 4.0, 5.0), "total_lagrangian": (3.0, 1.0, 2.0)})
+    assert differing_methods(base) == []
+    assert sensitivity_plan(list(SENSITIVITY), base, BASE) == []
+
+
+def test_discussion_names_the_suspect_that_turns_the_direction():
+    base = study({"symmetric": (3.0, 2.4, 2.7)})                       # lowers: 80 %, 90 %
+    cells = {(o.spec.shape, o.spec.method): o for o in base}
+    variants = {
+        "failed-remove": {(o.spec.shape, o.spec.method): o
+                          for o in study({"symmetric": (3.0, 3.6, 3.3)}, "failed-remove")},
+        "penalty-x4": {(o.spec.shape, o.spec.method): o
+                       for o in study({"symmetric": (3.0, 2.1, 2.7)}, "penalty-x4")},
+    }
+    text = "\n".join(_discussion(cells, ["smooth", "pyramids", "ring"], ["symmetric"],
+                                 variants))
+    assert "ours does not reproduce the study's direction" in text
+    # failed-remove: 120 % and 110 %: raises, as the study's; shares moved by 40 points
+    assert ("with failed particles removed (the failed-particle model) the add-ons raise it "
+            "(pyramids 120 %, ring 110 %; shares moved by up to 40 points): the direction "
+            "turns to the study's") in text
+    # penalty x4: 70 % and 90 %: still lowers; moved by 10 points
+    assert "the add-ons lower it (pyramids 70 %, ring 90 %; shares moved by up to 10 points)" \
+        ": the direction stays" in text
+    assert "So the failed-particle model can account for the difference." in text
+    table = "\n".join(_sensitivity(cells, variants))
+    assert "| failed particles removed | symmetric | 3.000 | pyramids 120 %, ring 110 %" in table
