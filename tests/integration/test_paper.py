@@ -41,6 +41,7 @@ def test_tiny_study_completes_and_reports(study):
     failed_row = [r for r in table.splitlines() if r.startswith("| pyramids")][0]
     assert "failed" in failed_row and "leg.stl" in failed_row
     assert "ISO 19906" in report and "Croasdale" in report and "## Discussion" in report
+    assert "Ralston" in report
     for m in ("symmetric", "total_lagrangian"):
         assert (out / f"history-{m}.png").exists()
 

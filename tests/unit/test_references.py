@@ -4,7 +4,7 @@ import math
 import pytest
 
 from iceload.references import (croasdale_breaking, iso19906_crushing, iso19906_range,
-                                korzhavin_crushing)
+                                korzhavin_crushing, ralston_breaking)
 
 
 def test_iso19906_study_column():
@@ -52,3 +52,32 @@ def test_crushing_rejects_nonpositive():
     with pytest.raises(ValueError):
         iso19906_crushing(0.0, 0.5)
     assert math.isfinite(iso19906_crushing(2.0, 1.2))
+
+
+# The reference brief's parametric Ralston H_B (MN) for D = 2 m, h = 0.5 m, rho_w = 1025 kg/m3:
+# (sigma_f, cone angle, mu) -> value, given to 0.01 MN
+RALSTON_BRIEF = {(0.7e6, 45.0, 0.01): 0.29, (0.7e6, 45.0, 0.10): 0.36, (0.7e6, 60.0, 0.01): 0.51,
+                 (0.7e6, 60.0, 0.10): 0.64, (4.0e6, 45.0, 0.01): 1.64, (4.0e6, 45.0, 0.10): 2.02,
+                 (4.0e6, 60.0, 0.01): 2.85, (4.0e6, 60.0, 0.10): 3.62}
+
+
+@pytest.mark.parametrize("key", sorted(RALSTON_BRIEF))
+def test_ralston_against_the_briefs_table(key):
+    sf, angle, mu = key
+    assert ralston_breaking(2.0, 0.5, sf, angle, mu) / 1e6 == pytest.approx(
+        RALSTON_BRIEF[key], abs=0.005 + 1e-9)
+
+
+def test_ralston_by_hand_without_friction():
+    # mu = 0, 45 deg: H_B = sigma_f h^2 / 3 * [G (x - 1)(x + 2) + (1 + Y x ln x)/(x - 1)];
+    # sigma_f = 0.7 MPa, D = 2, h = 0.5: G = 1025 * 9.81 * 4 / (4 * 0.7e6 * 0.5) = 0.0287289,
+    # x = 1 + 1/sqrt(3 G + 1.3555) = 1.832845, bracket = 0.091709 + 4.815385 = 4.907094,
+    # H_B = 58,333.3 * 4.907094 = 286,247 N
+    assert ralston_breaking(2.0, 0.5, 0.7e6, 45.0, 0.0) == pytest.approx(286_247.0, rel=1e-5)
+
+
+@pytest.mark.parametrize("args", [(2.0, 0.5, 4e6, 90.0, 0.0), (2.0, 0.5, 4e6, 80.0, 0.9),
+                                  (0.0, 0.5, 4e6, 45.0, 0.0)])
+def test_ralston_rejects_what_it_cannot_do(args):
+    with pytest.raises(ValueError):
+        ralston_breaking(*args)

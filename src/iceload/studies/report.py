@@ -123,7 +123,8 @@ def _runs(outcomes):
 
 
 def _references(outcomes):
-    from ..references import croasdale_breaking, iso19906_range, korzhavin_crushing
+    from ..references import (croasdale_breaking, iso19906_range, korzhavin_crushing,
+                              ralston_breaking)
     case = outcomes[0].spec.case()
     D, h = case.structure.diameter, case.ice.thickness
     mat, ring = case.ice.material, case.structure.ring
@@ -147,6 +148,17 @@ def _references(outcomes):
                          "only (no ride-up) |")
         except ValueError as exc:
             lines.append(f"| Croasdale 2D bending, ring {label} face | – | {exc} |")
+    try:
+        f = ralston_breaking(ring.outer_diameter, h, case.ice.failure.max_principal_stress,
+                             ring.upper_angle, case.structure.friction,
+                             case.environment.water_density)
+        lines.append(f"| Ralston plastic limit, ring as an upward-breaking cone "
+                     f"({ring.upper_angle:g} deg) | {_mn(f)} | waterline diameter "
+                     f"{ring.outer_diameter} m, sigma_f = "
+                     f"{case.ice.failure.max_principal_stress / 1e6:.3g} MPa, breaking term "
+                     "H_B only (no ride-up) |")
+    except ValueError as exc:
+        lines.append(f"| Ralston plastic limit, ring upper face | – | {exc} |")
     return lines + [""]
 
 
