@@ -42,8 +42,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="smooth pyramids ring (default: all)")
     pa.add_argument("--sensitivity", nargs="*", default=None, metavar="VARIANT",
                     help="then re-run the formulations that differ from the study with one "
-                         "suspect changed at a time: failed-remove penalty-x4 penalty-x0.25 "
-                         "spacing-x0.67 (no names: all)")
+                         "suspect changed at a time: failed-pressure failed-remove penalty-x4 "
+                         "penalty-x0.25 spacing-x0.67 (no names: all)")
     where = pa.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,
                        help="local Dask worker processes, one run each (default 2)")

@@ -52,6 +52,24 @@ def test_only_the_differing_formulations_are_rerun_with_the_variant_applied():
         sensitivity_plan(["bogus"], base, BASE)
 
 
+def test_a_smooth_peak_off_by_more_than_a_factor_two_is_rerun_too():
+    # TL lowers as the study's does, but its smooth peak is 1.0 MN against the study's 2.812
+    base = study({"total_lagrangian": (1.0, 0.5, 0.6), "mls": (2.0, 0.5, 0.6)})
+    assert differing_methods(base) == ["total_lagrangian"]      # MLS: 2.0 / 3.597 = 0.56
+
+
+def test_closest_smooth_peak_is_named():
+    base = study({"symmetric": (1.0, 0.8, 0.9)})
+    cells = {(o.spec.shape, o.spec.method): o for o in base}
+    variants = {"failed-pressure": {(o.spec.shape, o.spec.method): o for o in study(
+        {"symmetric": (2.5, 2.0, 2.25)}, "failed-pressure")}}
+    text = "\n".join(_discussion(cells, ["smooth", "pyramids", "ring"], ["symmetric"],
+                                 variants))
+    assert ("The smooth-column peak comes closest to the study's with failed particles keep "
+            "their compressive pressure: 2.500 MN.") in text
+    assert "(+150 % on the base run)" in text
+
+
 def test_nothing_to_rerun_when_every_formulation_agrees():
     base = study({"symmetric": (3.0, 4.0, 5.0), "total_lagrangian": (3.0, 1.0, 2.0)})
     assert differing_methods(base) == []
@@ -65,18 +83,22 @@ def test_discussion_names_the_suspect_that_turns_the_direction():
         "failed-remove": {(o.spec.shape, o.spec.method): o
                           for o in study({"symmetric": (3.0, 3.6, 3.3)}, "failed-remove")},
         "penalty-x4": {(o.spec.shape, o.spec.method): o
-                       for o in study({"symmetric": (3.0, 2.1, 2.7)}, "penalty-x4")},
+                       for o in study({"symmetric": (3.6, 2.52, 3.24)}, "penalty-x4")},
     }
     text = "\n".join(_discussion(cells, ["smooth", "pyramids", "ring"], ["symmetric"],
                                  variants))
     assert "ours does not reproduce the study's direction" in text
     # failed-remove: 120 % and 110 %: raises, as the study's; shares moved by 40 points
-    assert ("with failed particles removed (the failed-particle model) the add-ons raise it "
-            "(pyramids 120 %, ring 110 %; shares moved by up to 40 points): the direction "
-            "turns to the study's") in text
-    # penalty x4: 70 % and 90 %: still lowers; moved by 10 points
+    assert ("with failed particles removed (the failed-particle model) the smooth column's "
+            "peak is 3.000 MN (+0 % on the base run) and the add-ons raise it (pyramids 120 %, "
+            "ring 110 %; shares moved by up to 40 points): the direction turns to the "
+            "study's") in text
+    # penalty x4: 70 % and 90 %: still lowers; moved by 10 points. Its smooth peak, 20 % up at
+    # 3.6 MN, is farther from the study's 3.152 than the base's 3.0 (|ln 1.142| > |ln 0.952|)
     assert "the add-ons lower it (pyramids 70 %, ring 90 %; shares moved by up to 10 points)" \
         ": the direction stays" in text
-    assert "So the failed-particle model can account for the difference." in text
+    assert "(+20 % on the base run)" in text
+    assert "So the failed-particle model can account for the difference in direction." in text
+    assert "No variant brings the smooth-column peak closer to the study's." in text
     table = "\n".join(_sensitivity(cells, variants))
     assert "| failed particles removed | symmetric | 3.000 | pyramids 120 %, ring 110 %" in table

@@ -9,7 +9,8 @@ a completed ``summary.json`` and the same resolved ``case.toml`` is reused, not 
 message and does not stop the others.
 
 Sensitivity runs (``sensitivity``: names from SENSITIVITY): where a formulation's add-ons do
-not move the load the way the study's do, the suspects are varied one at a time (the
+not move the load the way the study's do, or its smooth-column peak is off the study's by more
+than a factor MAGNITUDE_FACTOR, the suspects are varied one at a time (the
 failed-particle model, the contact stiffness, the resolution), each variant a second set of
 runs of that formulation (all shapes of the study, the same overrides plus the variant's) in
 ``<out>/sensitivity/<variant>/<shape>-<method>``. Formulations that agree with the study are
@@ -78,6 +79,9 @@ class Variant:
 
 
 SENSITIVITY = {v.name: v for v in (
+    Variant("failed-pressure", "failed particles keep their compressive pressure",
+            "the failed-particle model", "method.failed_particles", value="pressure_only",
+            methods=SPH_METHODS),
     Variant("failed-remove", "failed particles removed", "the failed-particle model",
             "method.failed_particles", value="remove", methods=SPH_METHODS),
     Variant("penalty-x4", "contact 4x stiffer", "the contact stiffness",
@@ -152,13 +156,20 @@ def addon_shares(cells, method):
             if peak(cells.get((sh, method)))}
 
 
+MAGNITUDE_FACTOR = 2.0   # a smooth-column peak off the study's by more than this differs
+
+
 def differing_methods(outcomes):
-    """The formulations whose add-ons move the peak load another way than the study's."""
+    """The formulations whose add-ons move the peak load another way than the study's, or
+    whose smooth-column peak is off the study's by more than MAGNITUDE_FACTOR."""
     cells = {(o.spec.shape, o.spec.method): o for o in outcomes if not o.spec.group}
     out = []
     for m in METHODS:
         shares = addon_shares(cells, m)
-        if shares and direction(list(shares.values())) != STUDY_DIRECTION[m]:
+        p0 = peak(cells.get(("smooth", m)))
+        off = p0 is not None and not (1.0 / MAGNITUDE_FACTOR
+                                      <= p0 / STUDY_TABLE3[("smooth", m)] <= MAGNITUDE_FACTOR)
+        if off or (shares and direction(list(shares.values())) != STUDY_DIRECTION[m]):
             out.append(m)
     return out
 

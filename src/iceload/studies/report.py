@@ -213,8 +213,9 @@ def _sensitivity(cells, variants):
     if not variants:
         return []
     lines = ["## Sensitivity runs", "",
-             "The formulations whose add-ons do not move the load as the study's do, re-run "
-             "with one suspect changed at a time (the other keys as above).", "",
+             "The formulations whose add-ons do not move the load as the study's do, or whose "
+             "smooth-column peak is off the study's by more than a factor 2, re-run with one "
+             "suspect changed at a time (the other keys as above).", "",
              "| variant | formulation | smooth (MN) | add-ons' share | add-ons | study |",
              "|---|---|---|---|---|---|"]
     for name, vcells in variants.items():
@@ -246,8 +247,11 @@ def _variant_findings(m, cells, variants):
             sh in base for sh in shares) else float("nan")
         turn = ("turns to the study's" if d == STUDY_DIRECTION[m] else
                 "stays" if d == direction(list(base.values())) else "changes but not to the study's")
-        out.append(f"with {v.label} ({v.suspect}) the add-ons {d} it ({_shares_text(shares)}; "
-                   f"shares moved by up to {100 * moved:.0f} points): the direction {turn}")
+        p0, pv = _peak(cells.get(("smooth", m))), _peak(vcells.get(("smooth", m)))
+        out.append(f"with {v.label} ({v.suspect}) the smooth column's peak is {_mn(pv)} MN "
+                   f"({100 * (pv / p0 - 1):+.0f} % on the base run) and the add-ons {d} it "
+                   f"({_shares_text(shares)}; shares moved by up to {100 * moved:.0f} points): "
+                   f"the direction {turn}")
     return out
 
 
@@ -286,9 +290,19 @@ def _discussion(cells, shapes, methods, variants=None):
             turned = [SENSITIVITY[n].suspect for n, vc in variants.items()
                       if direction(list(addon_shares(vc, m).values())) == study
                       and addon_shares(vc, m)]
-            text += (f" So {' and '.join(sorted(set(turned)))} can account for the difference."
-                     if turned else " None of the suspects varied here accounts for the "
-                     "difference on its own.")
+            text += (f" So {' and '.join(sorted(set(turned)))} can account for the difference "
+                     "in direction." if turned else " None of the suspects varied here turns "
+                     "the direction to the study's on its own.")
+            best = max(((abs(math.log(_peak(vc.get(("smooth", m))) / st)), n)
+                        for n, vc in variants.items() if _peak(vc.get(("smooth", m)))),
+                       default=None)
+            if best is not None and best[0] < abs(math.log(p0 / st)):
+                n = best[1]
+                text += (f" The smooth-column peak comes closest to the study's with "
+                         f"{SENSITIVITY[n].label}: "
+                         f"{_mn(_peak(variants[n].get(('smooth', m))))} MN.")
+            else:
+                text += " No variant brings the smooth-column peak closer to the study's."
         lines.append(text)
     lines += ["", "Where ours differ from the study, the suspects are (each a case key, to vary "
               "with `--set`, or all at once with `iceload paper --sensitivity`): the "
