@@ -43,7 +43,8 @@ def _parser() -> argparse.ArgumentParser:
     pa.add_argument("--sensitivity", nargs="*", default=None, metavar="VARIANT",
                     help="then re-run the formulations that differ from the study with one "
                          "suspect changed at a time: failed-pressure failed-remove penalty-x4 "
-                         "penalty-x0.25 spacing-x0.67 (no names: all)")
+                         "penalty-x0.25 spacing-x0.67 (no names: all; name:m1,m2 for some "
+                         "formulations only)")
     where = pa.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,
                        help="local Dask worker processes, one run each (default 2)")
@@ -106,12 +107,11 @@ def _cmd_verify(args) -> int:
 
 def _cmd_paper(args) -> int:
     from .config import load_case, parse_override
-    from .studies.paper import SENSITIVITY, plan, run_paper
+    from .studies.paper import SENSITIVITY, parse_variant, plan, run_paper
     overrides = dict(parse_override(s) for s in args.overrides)
     sensitivity = () if args.sensitivity is None else (args.sensitivity or list(SENSITIVITY))
     for name in sensitivity:
-        if name not in SENSITIVITY:
-            raise CaseError(f"--sensitivity {name!r}: allowed {', '.join(SENSITIVITY)}")
+        parse_variant(name)                             # a bad name fails here, exit 2
     if args.workers is not None and args.workers < 1:
         raise CaseError(f"--workers = {args.workers}: must be >= 1")
     for spec in plan(args.shapes, args.methods, overrides)[:1]:

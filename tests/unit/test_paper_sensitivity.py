@@ -50,6 +50,11 @@ def test_only_the_differing_formulations_are_rerun_with_the_variant_applied():
     assert sp.case().ice.spacing == pytest.approx(1 / 6)
     with pytest.raises(CaseError, match="bogus"):
         sensitivity_plan(["bogus"], base, BASE)
+    # name:methods restricts the variant to those (differing) formulations
+    only = sensitivity_plan(["penalty-x4:fem,mls"], base, BASE)
+    assert {s.method for s in only} == {"fem"}
+    with pytest.raises(CaseError, match="'cfd'"):
+        sensitivity_plan(["penalty-x4:cfd"], base, BASE)
 
 
 def test_a_smooth_peak_off_by_more_than_a_factor_two_is_rerun_too():

@@ -174,24 +174,36 @@ def differing_methods(outcomes):
     return out
 
 
+def parse_variant(text: str):
+    """'name' or 'name:method,method' -> (Variant, methods or None); CaseError if unknown."""
+    from ..errors import CaseError
+    name, _, only = text.partition(":")
+    if name not in SENSITIVITY:
+        raise CaseError(f"--sensitivity {name!r}: allowed {', '.join(SENSITIVITY)} "
+                        "(optionally name:method,method)")
+    methods = tuple(m for m in only.split(",") if m) or None
+    for m in methods or ():
+        if m not in METHODS:
+            raise CaseError(f"--sensitivity {text!r}: method {m!r}; allowed "
+                            f"{', '.join(METHODS)}")
+    return SENSITIVITY[name], methods
+
+
 def sensitivity_plan(names, outcomes, overrides=None) -> list[RunSpec]:
     """The variant runs for the formulations of ``outcomes`` that differ from the study:
-    every shape of the study for each, the study's overrides plus the variant's."""
-    unknown = [n for n in names if n not in SENSITIVITY]
-    if unknown:
-        from ..errors import CaseError
-        raise CaseError(f"--sensitivity {unknown[0]!r}: allowed {', '.join(SENSITIVITY)}")
+    every shape of the study for each, the study's overrides plus the variant's. A name
+    'variant:m1,m2' restricts that variant to those formulations (of the differing ones)."""
+    variants = [parse_variant(n) for n in names]
     methods = differing_methods(outcomes)
     shapes = [s for s in SHAPES if any(o.spec.shape == s for o in outcomes)]
     if not methods or "smooth" not in shapes:
         return []
     base = RunSpec("smooth", methods[0], tuple(sorted((overrides or {}).items()))).case()
     specs = []
-    for n in names:
-        v = SENSITIVITY[n]
+    for v, only in variants:
         items = tuple(sorted({**(overrides or {}), **v.overrides(base)}.items()))
-        specs += [RunSpec(s, m, items, v.name) for m in methods if m in v.methods
-                  for s in shapes]
+        specs += [RunSpec(s, m, items, v.name) for m in methods
+                  if m in v.methods and (only is None or m in only) for s in shapes]
     return specs
 
 
