@@ -107,3 +107,24 @@ def test_discussion_names_the_suspect_that_turns_the_direction():
     assert "No variant brings the smooth-column peak closer to the study's." in text
     table = "\n".join(_sensitivity(cells, variants))
     assert "| failed particles removed | symmetric | 3.000 | pyramids 120 %, ring 110 %" in table
+
+
+def test_an_agreeing_direction_that_holds_is_not_called_a_turn():
+    # TL lowers as the study's does (its peak is off by a factor 3, hence the re-run)
+    base = study({"total_lagrangian": (1.0, 0.8, 0.3)})
+    cells = {(o.spec.shape, o.spec.method): o for o in base}
+    variants = {"penalty-x4": {(o.spec.shape, o.spec.method): o for o in study(
+        {"total_lagrangian": (1.5, 0.9, 0.6)}, "penalty-x4")}}
+    text = "\n".join(_discussion(cells, ["smooth", "pyramids", "ring"], ["total_lagrangian"],
+                                 variants))
+    assert "ours reproduces the study's direction" in text
+    assert "(pyramids 60 %, ring 40 %; shares moved by up to 20 points): the direction " \
+        "stays the study's" in text
+    assert "account for the difference" not in text and "turns" not in text
+    # 1.5 MN is nearer the study's 2.812 than 1.0
+    assert "comes closest to the study's with contact 4x stiffer: 1.500 MN" in text
+    # a mixed direction reads as such
+    mixed = study({"fem": (7.0, 9.0, 5.0)})
+    text = "\n".join(_discussion({(o.spec.shape, o.spec.method): o for o in mixed},
+                                 ["smooth", "pyramids", "ring"], ["fem"]))
+    assert "the add-ons move the peak load both ways (pyramids 129 %, ring 71 %" in text

@@ -205,6 +205,11 @@ def _figures(out: Path, cells, shapes, methods):
     return lines + [""]
 
 
+def _verb(d, what):
+    """'lower <what>', 'raise <what>' or, for a mixed direction, 'move <what> both ways'."""
+    return f"move {what} both ways" if d == "mixed" else f"{d or '–'} {what}"
+
+
 def _shares_text(shares):
     return ", ".join(f"{sh} {100 * r:.0f} %" for sh, r in shares.items()) or "–"
 
@@ -245,13 +250,16 @@ def _variant_findings(m, cells, variants):
         d = direction(list(shares.values()))
         moved = max(abs(shares[sh] - base[sh]) for sh in shares if sh in base) if any(
             sh in base for sh in shares) else float("nan")
-        turn = ("turns to the study's" if d == STUDY_DIRECTION[m] else
-                "stays" if d == direction(list(base.values())) else "changes but not to the study's")
+        if d == direction(list(base.values())):
+            turn = "stays" + (" the study's" if d == STUDY_DIRECTION[m] else "")
+        else:
+            turn = ("turns to the study's" if d == STUDY_DIRECTION[m] else
+                    "changes, but not to the study's")
         p0, pv = _peak(cells.get(("smooth", m))), _peak(vcells.get(("smooth", m)))
         out.append(f"with {v.label} ({v.suspect}) the smooth column's peak is {_mn(pv)} MN "
-                   f"({100 * (pv / p0 - 1):+.0f} % on the base run) and the add-ons {d} it "
-                   f"({_shares_text(shares)}; shares moved by up to {100 * moved:.0f} points): "
-                   f"the direction {turn}")
+                   f"({100 * (pv / p0 - 1):+.0f} % on the base run) and the add-ons "
+                   f"{_verb(d, 'it')} ({_shares_text(shares)}; shares moved by up to "
+                   f"{100 * moved:.0f} points): the direction {turn}")
     return out
 
 
@@ -270,9 +278,9 @@ def _discussion(cells, shapes, methods, variants=None):
         verdict = ("reproduces" if ours == study else "does not reproduce")
         theirs = ", ".join(f"{sh} {100 * STUDY_TABLE3[(sh, m)] / STUDY_TABLE3[('smooth', m)]:.0f} %"
                            for sh in ADDONS)
-        text = (f"- **{LABEL[m]}**: the add-ons {ours} the peak load ({_shares_text(ratios)} of "
-                f"the smooth column); the study's add-ons {study} it ({theirs}): ours {verdict} "
-                "the study's direction.")
+        text = (f"- **{LABEL[m]}**: the add-ons {_verb(ours, 'the peak load')} "
+                f"({_shares_text(ratios)} of the smooth column); the study's add-ons "
+                f"{_verb(study, 'it')} ({theirs}): ours {verdict} the study's direction.")
         o0 = cells[("smooth", m)]
         t0 = o0.summary.get("time_of_peak", float("nan"))
         if t0 < FIRST_CONTACT:
@@ -290,9 +298,10 @@ def _discussion(cells, shapes, methods, variants=None):
             turned = [SENSITIVITY[n].suspect for n, vc in variants.items()
                       if direction(list(addon_shares(vc, m).values())) == study
                       and addon_shares(vc, m)]
-            text += (f" So {' and '.join(sorted(set(turned)))} can account for the difference "
-                     "in direction." if turned else " None of the suspects varied here turns "
-                     "the direction to the study's on its own.")
+            if ours != study:
+                text += (f" So {' and '.join(sorted(set(turned)))} can account for the "
+                         "difference in direction." if turned else " None of the suspects "
+                         "varied here turns the direction to the study's on its own.")
             best = max(((abs(math.log(_peak(vc.get(("smooth", m))) / st)), n)
                         for n, vc in variants.items() if _peak(vc.get(("smooth", m)))),
                        default=None)
