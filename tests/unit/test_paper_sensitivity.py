@@ -128,3 +128,23 @@ def test_an_agreeing_direction_that_holds_is_not_called_a_turn():
     text = "\n".join(_discussion({(o.spec.shape, o.spec.method): o for o in mixed},
                                  ["smooth", "pyramids", "ring"], ["fem"]))
     assert "the add-ons move the peak load both ways (pyramids 129 %, ring 71 %" in text
+
+
+def test_peak_without_the_first_contact_spike(tmp_path):
+    from iceload.studies.report import _late_peak, _table3_late
+    f = tmp_path / "loads.csv"
+    # a 5 MN spike at 0.04 s, then at most 0.6 / 0.8 MN in x / y (1.0 MN horizontal) later
+    f.write_text("time,Fx,Fy,Fz\n0.0,0,0,0\n0.04,5e6,0,0\n0.2,6e5,8e5,0\n0.5,3e5,0,0\n")
+    assert _late_peak(f) == pytest.approx(1.0e6)
+    early = tmp_path / "early.csv"
+    early.write_text("time,Fx,Fy,Fz\n0.0,0,0,0\n0.05,1e6,0,0\n")
+    assert _late_peak(early) is None and _late_peak(tmp_path / "missing.csv") is None
+    late = {("smooth", "symmetric"): 1.0e6, ("pyramids", "symmetric"): 2.0e6}
+    table = "\n".join(_table3_late(late, ["smooth", "pyramids", "ring"], ["symmetric"]))
+    assert "| smooth | 1.000 (100 %) |" in table and "| pyramids | 2.000 (200 %) |" in table
+    assert "| ring | – |" in table
+    base = study({"symmetric": (5.0, 2.0, 2.5)})
+    text = "\n".join(_discussion({(o.spec.shape, o.spec.method): o for o in base},
+                                 ["smooth", "pyramids", "ring"], ["symmetric"], {}, late))
+    assert ("Without the first-contact spike (t >= 0.1 s) the add-ons raise the peak load "
+            "(pyramids 200 %): the study's direction.") in text

@@ -33,12 +33,14 @@ def write_report(out_dir, outcomes, overrides, wall_time_s) -> Path:
     methods = [m for m in METHODS if any(k[1] == m for k in cells)]
     lines = ["# iceload paper: the study redone", ""]
     lines += _setup(outcomes, overrides, wall_time_s)
+    late = {k: _late_peak(out / o.spec.name / "loads.csv") for k, o in cells.items() if o.ok}
     lines += _table3(cells, shapes, methods)
     lines += _runs(outcomes)
+    lines += _table3_late(late, shapes, methods)
     lines += _references(outcomes)
     lines += _figures(out, cells, shapes, methods)
     lines += _sensitivity(cells, variants)
-    lines += _discussion(cells, shapes, methods, variants)
+    lines += _discussion(cells, shapes, methods, variants, late)
     path = out / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
@@ -100,6 +102,45 @@ def _table3(cells, shapes, methods):
                 row.append(f"{_mn(p)}{share}")
             st, st0 = STUDY_TABLE3[(sh, m)], STUDY_TABLE3[("smooth", m)]
             row.append(f"{_mn(st)} ({100 * st / st0:.0f} %)")
+        lines.append("| " + " | ".join(row) + " |")
+    return lines + [""]
+
+
+def _late_peak(path):
+    """Peak horizontal reaction (N) at t >= FIRST_CONTACT from a run's loads.csv; None if
+    the run has no such rows."""
+    from ..io.csv import read_csv
+    try:
+        d = read_csv(path)
+    except (OSError, ValueError):
+        return None
+    t = d.get("time")
+    if t is None or not (t >= FIRST_CONTACT).any():
+        return None
+    keep = t >= FIRST_CONTACT
+    return float(((d["Fx"][keep] ** 2 + d["Fy"][keep] ** 2) ** 0.5).max())
+
+
+def _late_shares(late, m, shapes):
+    p0 = late.get(("smooth", m))
+    return {sh: late[(sh, m)] / p0 for sh in ADDONS
+            if sh in shapes and p0 and late.get((sh, m))}
+
+
+def _table3_late(late, shapes, methods):
+    lines = [f"## Table 3 without the first-contact spike: peak for t >= {FIRST_CONTACT:g} s, "
+             "MN (share of the smooth column)", "",
+             "The first contact of the ice edge gives a short spike whose height depends on the "
+             "contact stiffness and the resolution (PHYSICS.md section 3); the crushing that "
+             "follows is what the add-ons change.", "",
+             "| column | " + " | ".join(LABEL[m] for m in methods) + " |",
+             "|---" * (1 + len(methods)) + "|"]
+    for sh in shapes:
+        row = [sh]
+        for m in methods:
+            p, p0 = late.get((sh, m)), late.get(("smooth", m))
+            row.append("–" if p is None else
+                       f"{_mn(p)}" + (f" ({100 * p / p0:.0f} %)" if p0 else ""))
         lines.append("| " + " | ".join(row) + " |")
     return lines + [""]
 
@@ -263,8 +304,9 @@ def _variant_findings(m, cells, variants):
     return out
 
 
-def _discussion(cells, shapes, methods, variants=None):
+def _discussion(cells, shapes, methods, variants=None, late=None):
     variants = variants or {}
+    late = late or {}
     lines = ["## Discussion (generated from the numbers above)", ""]
     for m in methods:
         p0 = _peak(cells.get(("smooth", m)))
@@ -288,6 +330,12 @@ def _discussion(cells, shapes, methods, variants=None):
             text += (f" The smooth column's peak comes at t = {t0:.3f} s, the first-contact "
                      f"spike; its mean load is {_mn(mean)} MN, {100 * mean / p0:.0f} % of the "
                      "peak.")
+        shares_late = _late_shares(late, m, shapes)
+        if shares_late:
+            d = direction(list(shares_late.values()))
+            text += (f" Without the first-contact spike (t >= {FIRST_CONTACT:g} s) the add-ons "
+                     f"{_verb(d, 'the peak load')} ({_shares_text(shares_late)}): "
+                     f"{'the study' if d == study else 'not the study'}'s direction.")
         st = STUDY_TABLE3[("smooth", m)]
         text += (f" Smooth column: ours {_mn(p0)} MN against the study's {_mn(st)} MN "
                  f"({100 * (p0 / st - 1):+.0f} %); failed particles "
