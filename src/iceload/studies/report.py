@@ -13,9 +13,6 @@ LABEL = {"symmetric": "symmetric", "total_lagrangian": "total Lagrangian", "mls"
 FIRST_CONTACT = 0.1     # s: a peak before this is the first-contact spike
 
 
-_peak = peak
-
-
 def _mn(x):
     return f"{x / 1e6:.3f}" if x is not None and math.isfinite(x) else "–"
 
@@ -92,7 +89,7 @@ def _table3(cells, shapes, methods):
         row = [sh]
         for m in methods:
             o = cells.get((sh, m))
-            p, p0 = _peak(o), _peak(cells.get(("smooth", m)))
+            p, p0 = peak(o), peak(cells.get(("smooth", m)))
             if o is None:
                 row.append("not run")
             elif p is None:
@@ -271,7 +268,7 @@ def _sensitivity(cells, variants):
                 continue
             shares = addon_shares(vcells, m)
             base = addon_shares(cells, m)
-            lines.append(f"| {v.label} | {LABEL[m]} | {_mn(_peak(vcells.get(('smooth', m))))} | "
+            lines.append(f"| {v.label} | {LABEL[m]} | {_mn(peak(vcells.get(('smooth', m))))} | "
                          f"{_shares_text(shares)} (base: {_shares_text(base)}) | "
                          f"{direction(list(shares.values())) or '–'} | {STUDY_DIRECTION[m]} |")
     return lines + [""]
@@ -296,7 +293,7 @@ def _variant_findings(m, cells, variants):
         else:
             turn = ("turns to the study's" if d == STUDY_DIRECTION[m] else
                     "changes, but not to the study's")
-        p0, pv = _peak(cells.get(("smooth", m))), _peak(vcells.get(("smooth", m)))
+        p0, pv = peak(cells.get(("smooth", m))), peak(vcells.get(("smooth", m)))
         out.append(f"with {v.label} ({v.suspect}) the smooth column's peak is {_mn(pv)} MN "
                    f"({100 * (pv / p0 - 1):+.0f} % on the base run) and the add-ons "
                    f"{_verb(d, 'it')} ({_shares_text(shares)}; shares moved by up to "
@@ -309,7 +306,7 @@ def _discussion(cells, shapes, methods, variants=None, late=None):
     late = late or {}
     lines = ["## Discussion (generated from the numbers above)", ""]
     for m in methods:
-        p0 = _peak(cells.get(("smooth", m)))
+        p0 = peak(cells.get(("smooth", m)))
         ratios = {sh: r for sh, r in addon_shares(cells, m).items() if sh in shapes}
         if not p0 or not ratios:
             lines.append(f"- **{LABEL[m]}**: not enough finished runs to compare the add-ons "
@@ -350,14 +347,14 @@ def _discussion(cells, shapes, methods, variants=None, late=None):
                 text += (f" So {' and '.join(sorted(set(turned)))} can account for the "
                          "difference in direction." if turned else " None of the suspects "
                          "varied here turns the direction to the study's on its own.")
-            best = max(((abs(math.log(_peak(vc.get(("smooth", m))) / st)), n)
-                        for n, vc in variants.items() if _peak(vc.get(("smooth", m)))),
+            best = max(((abs(math.log(peak(vc.get(("smooth", m))) / st)), n)
+                        for n, vc in variants.items() if peak(vc.get(("smooth", m)))),
                        default=None)
             if best is not None and best[0] < abs(math.log(p0 / st)):
                 n = best[1]
                 text += (f" The smooth-column peak comes closest to the study's with "
                          f"{SENSITIVITY[n].label}: "
-                         f"{_mn(_peak(variants[n].get(('smooth', m))))} MN.")
+                         f"{_mn(peak(variants[n].get(('smooth', m))))} MN.")
             else:
                 text += " No variant brings the smooth-column peak closer to the study's."
         lines.append(text)
