@@ -70,8 +70,8 @@ def test_closest_smooth_peak_is_named():
         {"symmetric": (2.5, 2.0, 2.25)}, "failed-pressure")}}
     text = "\n".join(_discussion(cells, ["smooth", "pyramids", "ring"], ["symmetric"],
                                  variants))
-    assert ("The smooth-column peak comes closest to the study's with failed particles keep "
-            "their compressive pressure: 2.500 MN.") in text
+    assert ("The smooth-column peak comes closest to the study's with failed particles "
+            "keeping their compressive pressure: 2.500 MN.") in text
     assert "(+150 % on the base run)" in text
 
 

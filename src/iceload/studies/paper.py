@@ -79,7 +79,7 @@ class Variant:
 
 
 SENSITIVITY = {v.name: v for v in (
-    Variant("failed-pressure", "failed particles keep their compressive pressure",
+    Variant("failed-pressure", "failed particles keeping their compressive pressure",
             "the failed-particle model", "method.failed_particles", value="pressure_only",
             methods=SPH_METHODS),
     Variant("failed-remove", "failed particles removed", "the failed-particle model",
