@@ -146,14 +146,18 @@ def peak(outcome):
     return outcome.summary.get("peak_horizontal_force") if outcome and outcome.ok else None
 
 
-def addon_shares(cells, method):
-    """{add-on shape: its peak / the smooth column's} for ``method`` over ``cells``
-    ({(shape, method): outcome}); empty without a finished smooth run."""
-    p0 = peak(cells.get(("smooth", method)))
+def smooth_shares(values, method):
+    """{add-on shape: its value / the smooth column's} for ``method`` over ``values``
+    ({(shape, method): load or None}); empty without a smooth-column value."""
+    p0 = values.get(("smooth", method))
     if not p0:
         return {}
-    return {sh: peak(cells.get((sh, method))) / p0 for sh in ADDONS
-            if peak(cells.get((sh, method)))}
+    return {sh: values[(sh, method)] / p0 for sh in ADDONS if values.get((sh, method))}
+
+
+def addon_shares(cells, method):
+    """``smooth_shares`` of the peaks of ``cells`` ({(shape, method): outcome})."""
+    return smooth_shares({k: peak(o) for k, o in cells.items()}, method)
 
 
 MAGNITUDE_FACTOR = 2.0   # a smooth-column peak off the study's by more than this differs

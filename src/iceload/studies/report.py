@@ -6,7 +6,7 @@ import math
 from pathlib import Path
 
 from .paper import (ADDONS, METHODS, SENSITIVITY, SHAPES, STUDY_DIRECTION, STUDY_TABLE3,
-                    addon_shares, direction, peak)
+                    addon_shares, direction, peak, smooth_shares)
 
 LABEL = {"symmetric": "symmetric", "total_lagrangian": "total Lagrangian", "mls": "MLS",
          "fem": "FEM"}
@@ -116,12 +116,6 @@ def _late_peak(path):
         return None
     keep = t >= FIRST_CONTACT
     return float(((d["Fx"][keep] ** 2 + d["Fy"][keep] ** 2) ** 0.5).max())
-
-
-def _late_shares(late, m, shapes):
-    p0 = late.get(("smooth", m))
-    return {sh: late[(sh, m)] / p0 for sh in ADDONS
-            if sh in shapes and p0 and late.get((sh, m))}
 
 
 def _table3_late(late, shapes, methods):
@@ -327,7 +321,7 @@ def _discussion(cells, shapes, methods, variants=None, late=None):
             text += (f" The smooth column's peak comes at t = {t0:.3f} s, the first-contact "
                      f"spike; its mean load is {_mn(mean)} MN, {100 * mean / p0:.0f} % of the "
                      "peak.")
-        shares_late = _late_shares(late, m, shapes)
+        shares_late = {sh: r for sh, r in smooth_shares(late, m).items() if sh in shapes}
         if shares_late:
             d = direction(list(shares_late.values()))
             text += (f" Without the first-contact spike (t >= {FIRST_CONTACT:g} s) the add-ons "
