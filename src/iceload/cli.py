@@ -15,7 +15,11 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="iceload", description="Ice loads on marine structures by SPH.")
     sub = p.add_subparsers(dest="command")
     r = sub.add_parser("run", help="run a case (default: the built-in demo)")
-    r.add_argument("case", nargs="?", default="demo", help="TOML file or built-in case name")
+    r.add_argument("case", nargs="?", default=None,
+                   help="TOML file or built-in case name (default: demo)")
+    r.add_argument("--resume", default=None, metavar="DIR",
+                   help="continue the run in DIR from its checkpoint (--set time.end=T to "
+                        "run on past its end)")
     r.add_argument("--out", default=None, help="output directory (default results/<case name>)")
     r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set ice.spacing=0.25 (repeatable)")
@@ -62,27 +66,46 @@ def _parser() -> argparse.ArgumentParser:
 def _load(args):
     from .config import load_case, parse_override
     overrides = dict(parse_override(s) for s in args.overrides)
-    return load_case(args.case, overrides)
+    return load_case(args.case or "demo", overrides)
 
 
 def _cmd_run(args) -> int:
-    from .simulation.runner import run_case
-    case = _load(args)
-    out = args.out or f"results/{case.case.name}"
+    from .errors import RunInterrupted
+    from .simulation.runner import resume_case, run_case
+    ckpt = None
+    if args.resume is not None:
+        from .config import parse_override
+        if args.case is not None or args.out is not None:
+            raise CaseError("--resume DIR continues the run in DIR with its own case: give "
+                            "neither a case nor --out")
+        case, ckpt = resume_case(args.resume, dict(parse_override(s) for s in args.overrides))
+        out = args.resume
+    else:
+        case = _load(args)
+        out = args.out or f"results/{case.case.name}"
     if args.threads is not None and args.threads < 1:
         raise CaseError(f"--threads = {args.threads}: must be >= 1")
     if not args.quiet:
         from .simulation.estimate import estimate
+        start = f" (resumed at t = {ckpt.t:.6g} s, step {ckpt.step})" if ckpt else ""
         print(f"iceload: {case.case.name}, {case.method.name.value}, spacing "
-              f"{case.ice.spacing:g} m, {case.time.end:g} s -> {out}\n"
+              f"{case.ice.spacing:g} m, {case.time.end:g} s -> {out}{start}\n"
               f"iceload: {estimate(case, args.threads).line()}", file=sys.stderr)
     try:
-        result = run_case(case, out, progress=not args.quiet, threads=args.threads)
+        result = run_case(case, out, progress=not args.quiet, threads=args.threads,
+                          resume=ckpt)
     except SimulationBlowup as exc:
         raise SimulationBlowup(f"{exc}; results up to then are in {out}") from None
+    except RunInterrupted as exc:
+        print(f"iceload: {exc.message}; the figures cover the run so far; results in {out}"
+              + ("; continue with iceload run --resume " + str(out)
+                 if case.time.checkpoint_interval > 0 else ""), file=sys.stderr)
+        return exc.exit_code
     s = result.summary
     if s["status"] != "completed":
-        print(f"iceload: {s['message']}; the figures cover the run so far; results in {out}",
+        print(f"iceload: {s['message']}; the figures cover the run so far; results in {out}"
+              + (f"; continue with iceload run --resume {out} --set time.max_steps=0"
+                 if s["status"] == "stopped" and case.time.checkpoint_interval > 0 else ""),
               file=sys.stderr)
     elif not args.quiet:
         iso = s.get("iso19906_crushing") or {}

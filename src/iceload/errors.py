@@ -11,3 +11,20 @@ class CaseError(IceloadError):
 
 class SimulationBlowup(IceloadError):
     """The simulation went unstable (NaN, escaping particles, runaway energy)."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped by SIGINT or SIGTERM after writing its outputs and a checkpoint.
+
+    A KeyboardInterrupt, so that a loop of runs (a script, a sweep) stops too instead of
+    going on to the next case; ``result`` is the stopped run's RunResult and ``exit_code``
+    the shell's convention (130 for SIGINT, 143 for SIGTERM)."""
+
+    def __init__(self, message: str, result):
+        super().__init__(message)
+        self.message = message
+        self.result = result
+
+    @property
+    def exit_code(self) -> int:
+        return 143 if self.result.summary.get("status") == "terminated" else 130

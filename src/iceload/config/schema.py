@@ -80,6 +80,9 @@ class TimeSection(_Section):
     output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
     snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
     max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
+    checkpoint_interval: float = Field(
+        0.1, ge=0.0, description="s of simulated time between checkpoints (checkpoint.h5, for "
+                                 "iceload run --resume); 0 = none")
     ramp: float = Field(0.1, ge=0.0,
                         description="s over which the drive rises from rest to the drift velocity "
                                     "(half-cosine); 0 = the whole sheet starts at the drift "

@@ -32,6 +32,38 @@ class RowWriter:
         self._csv.writerow(self.columns)
         self._fh.flush()
 
+    def size(self) -> int:
+        """Bytes written so far (every row is flushed)."""
+        return self._fh.tell() if self._fh is not None else 0
+
+    def digest(self) -> str:
+        """SHA-256 of what was written so far."""
+        import hashlib
+        self._fh.flush()
+        with open(self.path, "rb") as fh:
+            return hashlib.sha256(fh.read(self.size())).hexdigest()
+
+    def reopen(self, size: int, digest: str | None = None):
+        """Continue a file from a checkpoint: cut it back to its first ``size`` bytes (the
+        rows written by the checkpoint's time, whose SHA-256 must be ``digest``) and append
+        from there."""
+        import hashlib
+        from ..errors import CaseError
+        try:
+            with open(self.path, "rb") as fh:
+                head = fh.read(size)
+        except OSError as exc:
+            raise CaseError(f"cannot resume {self.path.name}: {exc}") from None
+        if len(head) < size or (digest is not None
+                                and hashlib.sha256(head).hexdigest() != digest):
+            raise CaseError(f"cannot resume: {self.path.name} was changed or truncated since "
+                            "the checkpoint was written")
+        fh = open(self.path, "r+", newline="")
+        fh.truncate(size)
+        fh.seek(size)
+        self._fh = fh
+        self._csv = csv.writer(fh)
+
     def row(self, values):
         self._csv.writerow([f"{float(v):.9g}" for v in values])
         self._fh.flush()

@@ -91,6 +91,18 @@ class VTKWriter:
         self.entries.append((frame.t, f"vtk/{name}", f"vtk/{sname}" if sname else None))
         self._write_pvd()
 
+    def resume(self, entries):
+        """Continue from a checkpoint: its frames are ``entries``; later ones are removed."""
+        self.open()
+        self.entries = list(entries)
+        k = len(self.entries)
+        for pattern in ("particles_*.vtu", "structure_*.vtp"):
+            for f in self.vtk_dir.glob(pattern):
+                stem = f.stem.rsplit("_", 1)[-1]
+                if stem.isdigit() and int(stem) >= k:
+                    f.unlink()
+        self._write_pvd()
+
     def _write_pvd(self):
         lines = ['<?xml version="1.0"?>',
                  '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">',

@@ -18,7 +18,7 @@ import numpy as np
 from .._version import __version__
 from ..config.loader import case_to_toml
 from ..config.schema import CaseConfig, MethodName
-from ..errors import CaseError, SimulationBlowup
+from ..errors import CaseError, RunInterrupted, SimulationBlowup
 from ..io.base import Frame
 from ..io.csv import FEM_ENERGY_COLUMNS, EnergyWriter, LoadsWriter, RowWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
@@ -83,12 +83,20 @@ def _set_threads(threads):
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
 
 
-class _Terminated(Exception):
-    """SIGTERM during a run (a batch system ending the job): finish the outputs and stop."""
+class _Signals:
+    """SIGINT and SIGTERM during a run: noted, and acted on at the start of the next step, so
+    that the run stops at a step boundary (its state whole: the stop checkpoint can be
+    resumed) within one step. A second SIGINT while the first is pending interrupts at once
+    (KeyboardInterrupt, from wherever the interpreter is)."""
 
+    def __init__(self):
+        self.received = None
 
-def _on_sigterm(signum, frame):
-    raise _Terminated()
+    def __call__(self, signum, frame):
+        import signal
+        if signum == signal.SIGINT and self.received is not None:
+            raise KeyboardInterrupt
+        self.received = signum
 
 
 LOCK_FILE = ".iceload.lock"
@@ -152,27 +160,112 @@ def clear_previous_run(out: Path) -> None:
             f.unlink()
 
 
-def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None) -> RunResult:
+def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
+             resume=None) -> RunResult:
+    """Run ``case`` into ``out_dir``. ``resume``: a checkpoint (checkpoint.read, of this
+    case: see ``resume_case``) to continue from instead of starting at t = 0.
+
+    A run stopped by SIGINT or SIGTERM writes its outputs (and a checkpoint) and then raises
+    RunInterrupted (a KeyboardInterrupt) carrying the result, so that a loop of runs stops
+    too; a blow-up raises SimulationBlowup after the same."""
     import signal
     import threading
     from .estimate import check_fits, estimate
     check_fits(estimate(case, threads))          # before anything is allocated (exit 2)
     out = Path(out_dir)
     lock = acquire_output(out)
+    signals = _Signals()
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    else:
-        previous = None
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            previous[sig] = signal.signal(sig, signals)
     try:
-        clear_previous_run(out)
-        return _run_case(case, out, progress, threads)
+        if resume is None:
+            clear_previous_run(out)
+        else:                                    # the summary of the run so far goes
+            (out / "summary.json").unlink(missing_ok=True)
+        result = _run_case(case, out, progress, threads, resume, signals)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         lock.unlink(missing_ok=True)
+    status = result.summary["status"]
+    if status in ("interrupted", "terminated"):
+        raise RunInterrupted(result.summary["message"], result)
+    return result
 
 
-def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None) -> RunResult:
+# the keys a resumed run may change (the rest must be the checkpoint's case)
+RESUME_KEYS = ("time.end", "time.max_steps", "time.checkpoint_interval")
+
+
+def _neutral(case: CaseConfig) -> str:
+    """The case's TOML with the keys a resume may change set to fixed values."""
+    from ..config.loader import with_overrides
+    return case_to_toml(with_overrides(case, {"time.end": 1.0, "time.max_steps": 0,
+                                              "time.checkpoint_interval": 0.0}))
+
+
+def resume_case(out_dir, overrides=None):
+    """(case, checkpoint) to continue the run in ``out_dir``: the checkpoint's case with
+    ``overrides`` (only RESUME_KEYS). CaseError (exit 2) when there is no usable checkpoint,
+    an override is not allowed, or the checkpoint is at or past the new end time."""
+    import tomllib
+    from ..config.loader import apply_overrides, validate_case
+    from . import checkpoint
+    out = Path(out_dir)
+    overrides = dict(overrides or {})
+    bad = sorted(k for k in overrides if k not in RESUME_KEYS)
+    if bad:
+        raise CaseError(f"--resume: {', '.join(bad)} cannot change on resume (only "
+                        f"{', '.join(RESUME_KEYS)}): the run so far was computed with the "
+                        "checkpoint's case")
+    ckpt = checkpoint.read(out / checkpoint.CHECKPOINT_FILE)
+    data = apply_overrides(tomllib.loads(ckpt.meta["case_toml"]), overrides)
+    case = validate_case(data)
+    if ckpt.t >= case.time.end * (1.0 - 1e-12):
+        raise CaseError(f"the checkpoint in {str(out)!r} is at t = {ckpt.t:.6g} s, the case "
+                        f"ends at time.end = {case.time.end:g} s: give a later end, e.g. "
+                        f"--set time.end={2 * case.time.end:g}")
+    return case, ckpt
+
+
+def compatible_checkpoint(case: CaseConfig, out_dir):
+    """The checkpoint in ``out_dir`` if it can continue ``case`` (same case up to RESUME_KEYS,
+    same code, before the case's end), else None (a study resumes killed runs by this)."""
+    from . import checkpoint
+    path = Path(out_dir) / checkpoint.CHECKPOINT_FILE
+    if not path.exists():
+        return None
+    try:
+        ckpt = checkpoint.read(path)
+        import tomllib
+        from ..config.loader import validate_case
+        old = validate_case(tomllib.loads(ckpt.meta["case_toml"]))
+    except (CaseError, KeyError, ValueError):
+        return None
+    if _neutral(old) != _neutral(case) or ckpt.t >= case.time.end * (1.0 - 1e-12):
+        return None
+    return ckpt
+
+
+@dataclass
+class _Loop:
+    """The time loop's own state (saved in checkpoints with the rest)."""
+    next_out: float
+    next_snap: float
+    next_checkpoint: float
+    interval_sum: np.ndarray
+    interval_time: float = 0.0
+    last_row: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    shown_at: int = 0
+    wall_before: float = 0.0          # wall time of the run before its last resume (s)
+    dt0: float = 0.0
+
+
+def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
+              resume=None, signals=None) -> RunResult:
+    from . import checkpoint
     (out / "case.toml").write_text(case_to_toml(case))
     _set_threads(threads)
     wall0 = time.perf_counter()
@@ -192,7 +285,6 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None)
     if not (math.isfinite(dt_stable) and dt_stable > 0.0):
         raise CaseError(f"the stable time step at t = 0 is {dt_stable!r} s: the case's "
                         "stiffness, density or drift cannot be integrated")
-    dt0 = dt_stable
     solver.initialize(state, control, dt_stable)
     account = EnergyAccount(model, state, solver)
 
@@ -203,42 +295,78 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None)
     energy_w = EnergyWriter(out, FEM_ENERGY_COLUMNS if hasattr(solver, "energy_terms") else ())
     vtk_w = VTKWriter(out, structure) if case.time.snapshot_interval > 0 else None
     writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
-    for w in writers:
-        w.open()
+    row_writers = {"loads.csv": loads_w, "energy.csv": energy_w}
+    if pressure.writer is not None:
+        row_writers["local_pressure.csv"] = pressure.writer
 
     t_end = case.time.end
     out_dt = case.time.output_interval
     snap_dt = case.time.snapshot_interval
-    next_out = out_dt
-    next_snap = snap_dt
-    interval_sum = np.zeros(6)
-    interval_time = 0.0
+    ckpt_dt = case.time.checkpoint_interval
     history = LoadHistory(case.time.load_filter, case.time.startup, case.time.ramp)
+    loop = _Loop(next_out=out_dt, next_snap=snap_dt, next_checkpoint=ckpt_dt,
+                 interval_sum=np.zeros(6), dt0=dt_stable)
+    roots = {"state": state, "solver": solver, "structure": structure, "history": history,
+             "pressure": pressure, "account": account, "loop": loop}
     vertical = 2 if model.dim == 3 else 1
     status, message = "completed", ""
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=t_end, unit="s", unit_scale=False, dynamic_ncols=True,
-                   bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]{postfix}")
 
     def frame(reaction, interval=0.0):
         faces = pressure.faces(interval)
         return Frame(state.t, state.step, model, state, reaction, account(state), faces)
 
-    f0 = frame(np.zeros(6))
-    loads_w.write(f0)
-    energy_w.write(f0)
-    if vtk_w:
-        vtk_w.write(f0)
-    shown_at = 0
-    last_row = np.zeros(6)
+    def save_checkpoint(reason):
+        meta = {"t": state.t, "step": state.step, "reason": reason,
+                "case_toml": case_to_toml(case),
+                "files": {name: w.size() for name, w in row_writers.items()},
+                "files_sha256": {name: w.digest() for name, w in row_writers.items()},
+                "vtk_entries": [list(e) for e in vtk_w.entries] if vtk_w else [],
+                "wall_s": loop.wall_before + time.perf_counter() - wall0}
+        checkpoint.write(out / checkpoint.CHECKPOINT_FILE,
+                         {**roots, "model": {"mass": model.mass}}, meta)
+
+    if resume is not None:
+        checkpoint.restore({**roots, "model": {"mass": model.mass}}, resume)
+        files = resume.meta["files"]
+        digests = resume.meta.get("files_sha256", {})
+        for name, w in row_writers.items():
+            w.reopen(files.get(name, 0), digests.get(name))
+        if vtk_w:
+            vtk_w.resume([tuple(e) for e in resume.meta["vtk_entries"]])
+        loop.wall_before = float(resume.meta.get("wall_s", 0.0))
+    else:
+        (out / checkpoint.CHECKPOINT_FILE).unlink(missing_ok=True)
+        for w in writers:
+            w.open()
+        pressure.open()
+        f0 = frame(np.zeros(6))
+        loads_w.write(f0)
+        energy_w.write(f0)
+        if vtk_w:
+            vtk_w.write(f0)
+    dt0 = loop.dt0
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=t_end, initial=min(state.t, t_end), unit="s", unit_scale=False,
+                   dynamic_ncols=True,
+                   bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]{postfix}")
+    stop_checkpoint = False
     try:
         while state.t < t_end * (1.0 - 1e-12):
+            if signals is not None and signals.received is not None:
+                import signal
+                term = signals.received == signal.SIGTERM
+                status = "terminated" if term else "interrupted"
+                message = (f"{status} ({'SIGTERM' if term else 'SIGINT'}) at t = "
+                           f"{state.t:.6g} s (step {state.step})")
+                stop_checkpoint = True
+                break
             if case.time.max_steps and state.step >= case.time.max_steps:
                 status = "stopped"
                 message = (f"stopped at time.max_steps = {case.time.max_steps} (t = "
                            f"{state.t:.6g} of {t_end:g} s)")
+                stop_checkpoint = True
                 break
             vmax = max_speed(state.velocity)
             dt_stable = solver.stable_dt(state, cfl, vmax)
@@ -250,41 +378,47 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None)
                 dt = max(t_end - state.t, 1e-3 * dt_stable)
             solver.step(state, control, dt)
             reaction = structure.reaction(state)
-            interval_sum += reaction * dt
-            interval_time += dt
+            loop.interval_sum += reaction * dt
+            loop.interval_time += dt
             cfx, cfy, vz = crushed_contact(state.contact_force, solver.crushed_points(state),
                                            model.boundary, state.velocity, vertical)
             history.record(state.t, dt, reaction, cfx, cfy, vz)
-            if state.t >= next_out - 1e-9 * out_dt or state.t >= t_end * (1 - 1e-12):
-                fr = frame(interval_sum / interval_time, interval_time)
-                pressure.panels(interval_time, state.t)
+            if state.t >= loop.next_out - 1e-9 * out_dt or state.t >= t_end * (1 - 1e-12):
+                fr = frame(loop.interval_sum / loop.interval_time, loop.interval_time)
+                pressure.panels(loop.interval_time, state.t)
                 check_state(model, state, fr.energy)
                 loads_w.write(fr)
                 energy_w.write(fr)
-                last_row = fr.reaction
-                interval_sum[:] = 0.0
-                interval_time = 0.0
-                next_out = next_multiple(state.t + 1e-9 * out_dt, out_dt)
-                if vtk_w and state.t >= next_snap - 1e-9 * out_dt:
+                loop.last_row = fr.reaction.copy()
+                loop.interval_sum[:] = 0.0
+                loop.interval_time = 0.0
+                loop.next_out = next_multiple(state.t + 1e-9 * out_dt, out_dt)
+                if vtk_w and state.t >= loop.next_snap - 1e-9 * out_dt:
                     vtk_w.write(fr)
-                    next_snap = next_multiple(state.t + 1e-9 * out_dt, snap_dt)
-            if bar is not None and state.step - shown_at >= 50:
-                shown_at = state.step
+                    loop.next_snap = next_multiple(state.t + 1e-9 * out_dt, snap_dt)
+            # a periodic checkpoint after a full step (not after the last, shortened one: a
+            # resume to a later end must go on as a run straight through would)
+            if ckpt_dt > 0 and dt == dt_stable and \
+                    state.t >= loop.next_checkpoint - 1e-9 * ckpt_dt:
+                loop.next_checkpoint = next_multiple(state.t + 1e-9 * ckpt_dt, ckpt_dt)
+                save_checkpoint("interval")
+            if bar is not None and state.step - loop.shown_at >= 50:
+                loop.shown_at = state.step
                 bar.n = min(state.t, t_end)
                 bar.set_postfix_str(f"step {state.step} dt {dt:.2e} s "
                                     f"F_h {history.current_filtered() / 1e6:.3f} MN",
                                     refresh=False)
                 bar.refresh()
+        if stop_checkpoint and ckpt_dt > 0:
+            save_checkpoint(status)
         if vtk_w and vtk_w.entries and vtk_w.entries[-1][0] < state.t:
-            vtk_w.write(frame(last_row, 0.0))
+            vtk_w.write(frame(loop.last_row, 0.0))
     except SimulationBlowup as exc:
         status, message = "blown_up", str(exc)
         if "at t =" not in message:
             message += f" at t = {state.t:.6g} s (step {state.step})"
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:          # a second Ctrl-C: at once, mid-step (no checkpoint)
         status, message = "interrupted", f"interrupted (SIGINT) at t = {state.t:.6g} s"
-    except _Terminated:
-        status, message = "terminated", f"terminated (SIGTERM) at t = {state.t:.6g} s"
     finally:
         if bar is not None:
             bar.n = min(state.t, t_end)
@@ -293,7 +427,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None)
             w.close()
         pressure.close()
 
-    wall = time.perf_counter() - wall0
+    wall = loop.wall_before + time.perf_counter() - wall0
     loads = read_csv(out / "loads.csv")
     energy = read_csv(out / "energy.csv")
     figures = history.figures(_drive_depth(case, control),
@@ -392,6 +526,7 @@ class LocalPressure:
     time, peak panel pressure and the panel's centre): the largest mean contact force over an
     output interval on any 0.5 m cube of a fixed grid over the structure's surface, divided by
     the panel area 0.25 m^2 (our equivalent of a 0.5 x 0.5 m design panel)."""
+    CHECKPOINT_EXCLUDE = ("writer",)       # its file is cut back and reopened on resume
 
     def __init__(self, structure, out_dir):
         self.structure = structure
@@ -403,6 +538,9 @@ class LocalPressure:
         if self.active:
             self.writer = RowWriter(Path(out_dir) / "local_pressure.csv",
                                     ("time", "peak_panel_pressure", "x", "y", "z"))
+
+    def open(self):
+        if self.writer is not None:
             self.writer.open()
 
     def close(self):

@@ -7,7 +7,8 @@ themselves, the same runs with the study's nominal setting (``method.failed_part
 "zero_stress"``: failed particles carry no stress; FEM erodes failed elements) in
 ``<out>/study-setting/<shape>-<method>``, so that the report can show Table 3 for both. A run whose folder holds
 a completed ``summary.json`` and the same resolved ``case.toml`` is reused, not recomputed
-(resume after an interruption; a changed override recomputes). Runs go to a Dask
+(a changed override recomputes); a run killed before it finished goes on from its last
+checkpoint (``checkpoint.h5``, every ``time.checkpoint_interval``). Runs go to a Dask
 ``LocalCluster`` of single-threaded worker processes (``workers``), or to an existing scheduler
 (``scheduler = "tcp://host:port"``), one task per run; a run that fails is reported with its
 message and does not stop the others.
@@ -266,12 +267,16 @@ def reusable(spec: RunSpec, run_dir: Path):
 def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
     """Run one cell (in a Dask worker or here); never raises: failures are outcomes."""
     from ..errors import SimulationBlowup
-    from ..simulation.runner import run_case
+    from ..simulation.runner import compatible_checkpoint, run_case
     t0 = time.perf_counter()
     out = Path(run_dir)
     try:
         case = spec.case()
-        result = run_case(case, out, progress=False, threads=threads)
+        # a run killed before it finished goes on from its last checkpoint (one that finished
+        # but is not reusable, its outputs changed say, is run again from the start)
+        finished = _read_summary(out).get("status") == "completed"
+        result = run_case(case, out, progress=False, threads=threads,
+                          resume=None if finished else compatible_checkpoint(case, out))
         s = result.summary
         return RunOutcome(spec, s.get("status", "completed"), s, s.get("message", ""),
                           time.perf_counter() - t0)

@@ -1,0 +1,224 @@
+"""Checkpoint and restart: everything that changes during a run, in one HDF5 file (h5py).
+
+What is saved is found by walking the run's objects (state, solver with its formulation,
+neighbour and support lists, structure, load history, local-pressure record, energy account)
+rather than listed by hand, so that a field added to any of them is saved without anyone
+remembering to: every numpy array and every plain scalar (bool, int, float, str, None, and
+lists or tuples of them) of every iceload object that is not a frozen dataclass, and of the
+dictionaries they hold (``State.extra``). Not saved: frozen dataclasses (``Model``, beam
+properties: rebuilt from the case), pydantic sections, objects of other packages (meshes,
+files), tuples holding arrays (caches such as the beam's factorisation, recomputed), and what
+a class names in ``CHECKPOINT_EXCLUDE`` (constant geometry, back references). One array that
+lives in the frozen ``Model`` changes during FEM runs with erosion (the nodal masses) and is
+saved by name (``model.mass``).
+
+Restore walks the checkpoint's entries into a freshly built run of the same case: an array
+of the same shape and type is copied in place (every alias of it keeps seeing it), one of
+another shape (a rebuilt neighbour list) replaces the attribute; arrays that were one object
+when saved are one object again. The resumed run therefore carries on bit for bit: a run
+resumed from a checkpoint writes the same rows as one run straight through (tests).
+
+The file is written to ``checkpoint.h5.tmp`` and renamed over ``checkpoint.h5``: a run killed
+while writing leaves the previous checkpoint whole.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .._version import __version__
+from ..errors import CaseError
+
+CHECKPOINT_FILE = "checkpoint.h5"
+FORMAT = 1
+_SCALARS = (bool, int, float, str, type(None))
+
+
+def _is_scalar(v) -> bool:
+    if isinstance(v, _SCALARS) or isinstance(v, np.generic):
+        return True
+    return isinstance(v, (list, tuple)) and all(isinstance(x, _SCALARS) for x in v)
+
+
+def _walkable(obj) -> bool:
+    """An iceload object whose attributes are run state."""
+    cls = type(obj)
+    if not cls.__module__.startswith("iceload.") or not hasattr(obj, "__dict__"):
+        return False
+    if dataclasses.is_dataclass(obj) and cls.__dataclass_params__.frozen:
+        return False
+    try:
+        from pydantic import BaseModel
+        if isinstance(obj, BaseModel):
+            return False
+    except ImportError:                       # pragma: no cover
+        pass
+    return True
+
+
+def _children(obj):
+    """(name, value) of an object's or a dict's entries, in a fixed order."""
+    if isinstance(obj, dict):
+        return sorted(obj.items())
+    skip = set()
+    for c in type(obj).__mro__:
+        skip.update(getattr(c, "CHECKPOINT_EXCLUDE", ()))
+    return [(k, v) for k, v in sorted(vars(obj).items()) if k not in skip]
+
+
+def collect(roots: dict):
+    """Walk ``roots`` ({name: object}): ({path: array}, {path: scalar}, {path: first path})."""
+    arrays, scalars, aliases = {}, {}, {}
+    seen_arrays: dict[int, str] = {}
+    seen_objects: set[int] = set()
+
+    def walk(obj, prefix):
+        for key, value in _children(obj):
+            if not isinstance(key, str) or "/" in key:
+                continue
+            path = f"{prefix}/{key}"
+            if isinstance(value, np.ndarray):
+                first = seen_arrays.get(id(value))
+                if first is None:
+                    seen_arrays[id(value)] = path
+                    arrays[path] = value
+                else:
+                    aliases[path] = first
+            elif _is_scalar(value):
+                scalars[path] = value.item() if isinstance(value, np.generic) else value
+            elif isinstance(value, dict) and all(isinstance(k, str) for k in value):
+                scalars[path + "/@dict"] = True
+                walk(value, path)
+            elif _walkable(value) and id(value) not in seen_objects:
+                seen_objects.add(id(value))
+                walk(value, path)
+
+    for name, obj in roots.items():
+        seen_objects.add(id(obj))
+        walk(obj, name)
+    return arrays, scalars, aliases
+
+
+def write(path: Path, roots: dict, meta: dict) -> None:
+    """Write a checkpoint of ``roots`` with ``meta`` (JSON-able) atomically at ``path``."""
+    import h5py
+    arrays, scalars, aliases = collect(roots)
+    tmp = path.with_name(path.name + ".tmp")
+    with h5py.File(tmp, "w") as f:
+        f.attrs["format"] = FORMAT
+        f.attrs["version"] = __version__
+        # JSON as string datasets (attributes are limited to 64 kB)
+        f.create_dataset("meta", data=json.dumps(meta, allow_nan=True))
+        f.create_dataset("scalars", data=json.dumps(scalars, allow_nan=True))
+        f.create_dataset("aliases", data=json.dumps(aliases))
+        g = f.create_group("arrays")
+        for p, a in arrays.items():
+            g.create_dataset(p, data=a)
+        f.flush()
+        os.fsync(f.id.get_vfd_handle())
+    os.replace(tmp, path)
+
+
+@dataclasses.dataclass
+class Checkpoint:
+    path: Path
+    meta: dict
+    scalars: dict
+    aliases: dict
+    arrays: dict
+
+    @property
+    def t(self) -> float:
+        return float(self.meta["t"])
+
+    @property
+    def step(self) -> int:
+        return int(self.meta["step"])
+
+
+def read(path: Path) -> Checkpoint:
+    """Read a checkpoint; a missing, unreadable or foreign file is a CaseError (exit 2)."""
+    import h5py
+    path = Path(path)
+    if not path.exists():
+        raise CaseError(f"no checkpoint {CHECKPOINT_FILE} in {str(path.parent)!r}: the run "
+                        "wrote none (time.checkpoint_interval = 0, or it stopped before the "
+                        "first)")
+    try:
+        with h5py.File(path, "r") as f:
+            if int(f.attrs.get("format", -1)) != FORMAT:
+                raise CaseError(f"{path.name}: not an iceload checkpoint of format {FORMAT}")
+            version = str(f.attrs.get("version", "?"))
+            if version != __version__:
+                raise CaseError(f"{path.name} was written by iceload {version}; this is "
+                                f"{__version__}: a checkpoint resumes only with the code that "
+                                "wrote it")
+            meta = json.loads(f["meta"][()])
+            scalars = json.loads(f["scalars"][()])
+            aliases = json.loads(f["aliases"][()])
+            arrays = {}
+            f["arrays"].visititems(lambda name, obj: arrays.__setitem__(name, obj[()])
+                                   if isinstance(obj, h5py.Dataset) else None)
+    except CaseError:
+        raise
+    except (OSError, KeyError, ValueError) as exc:
+        raise CaseError(f"{path}: cannot read the checkpoint ({exc})") from None
+    return Checkpoint(path, meta, scalars, aliases, arrays)
+
+
+def _navigate(roots, path):
+    """(container, key) of ``path`` (root/attr/.../key) in the fresh run's objects."""
+    parts = path.split("/")
+    obj = roots[parts[0]]
+    for p in parts[1:-1]:
+        obj = obj[p] if isinstance(obj, dict) else getattr(obj, p)
+    return obj, parts[-1]
+
+
+def _get(container, key):
+    if isinstance(container, dict):
+        return container.get(key)
+    return getattr(container, key, None)
+
+
+def _set(container, key, value):
+    if isinstance(container, dict):
+        container[key] = value
+    else:
+        setattr(container, key, value)
+
+
+def restore(roots: dict, ckpt: Checkpoint) -> None:
+    """Put the checkpoint's values into a freshly built run's objects (same case)."""
+    try:
+        # dicts first (a formulation's State.extra may not hold all its keys yet)
+        for path in sorted(p for p in ckpt.scalars if p.endswith("/@dict")):
+            c, k = _navigate(roots, path[:-len("/@dict")])
+            if _get(c, k) is None:
+                _set(c, k, {})
+        for path, value in ckpt.scalars.items():
+            if path.endswith("/@dict"):
+                continue
+            c, k = _navigate(roots, path)
+            if isinstance(_get(c, k), tuple) and isinstance(value, list):
+                value = tuple(value)
+            _set(c, k, value)
+        for path, value in ckpt.arrays.items():
+            c, k = _navigate(roots, path)
+            cur = _get(c, k)
+            if (isinstance(cur, np.ndarray) and cur.shape == value.shape
+                    and cur.dtype == value.dtype and cur.flags.writeable):
+                np.copyto(cur, value)
+            else:
+                _set(c, k, np.ascontiguousarray(value))
+        for path, first in ckpt.aliases.items():
+            c, k = _navigate(roots, path)
+            fc, fk = _navigate(roots, first)
+            _set(c, k, _get(fc, fk))
+    except (AttributeError, KeyError, TypeError) as exc:
+        raise CaseError(f"{ckpt.path}: does not fit this run's objects ({exc}); it was "
+                        "written for another case or code") from None
