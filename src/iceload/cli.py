@@ -132,6 +132,8 @@ def _cmd_validate(args) -> int:
     print(case_to_toml(case), end="")
     est = estimate(case)
     print(f"iceload: {est.line()}", file=sys.stderr)
+    for w in case.warnings():
+        print(f"iceload: warning: {w}", file=sys.stderr)
     check_fits(est)
     return 0
 

@@ -212,3 +212,20 @@ def test_a_distance_grid_too_big_for_the_machine_exits_2(tmp_path, capsys):
                "--set", "contact.sdf_resolution=1e-3"])
     assert rc == 2
     assert "contact.sdf_resolution" in capsys.readouterr().err
+
+
+def test_unstable_time_step_factors_are_refused_and_untested_ones_warn(capsys):
+    """cfl = 1.0 blew up within 20 steps for every SPH formulation and 0.8 gave FEM a 54 %
+    energy error (docs/faults.md): refused; above the tested 0.5 a warning."""
+    with pytest.raises(CaseError, match="cfl"):
+        iceload.load_case("demo", {"time.cfl": 1.0})
+    with pytest.raises(CaseError, match="FEM step is stable up to 0.7"):
+        iceload.load_case("demo", {"time.cfl": 0.75, "method.name": "fem"})
+    assert iceload.load_case("demo", {"time.cfl": 0.3}).warnings() == []
+    assert main(["validate", "demo", "--set", "time.cfl=0.6"]) == 0
+    assert "warning: time.cfl = 0.6 is above 0.5" in capsys.readouterr().err
+
+
+def test_a_warned_setting_is_kept_in_the_summary(tmp_path):
+    r = iceload.run(iceload.load_case("demo", {**SHORT, "time.cfl": 0.6}), tmp_path / "w")
+    assert any("time.cfl = 0.6" in w for w in r.summary["warnings"])

@@ -74,9 +74,19 @@ class CaseSection(_Section):
         return v
 
 
+# time-step factor: the largest that ran stably on the smooth column (0.25 m, 0.1 s, no ramp:
+# the first-contact impact and crushing) for every SPH formulation (1.0 blew up within 20
+# steps) and for FEM (0.8 gave a 54 % energy error); above CFL_TESTED a warning
+CFL_MAX = 0.8
+CFL_MAX_FEM = 0.7
+CFL_TESTED = 0.5
+
+
 class TimeSection(_Section):
     end: float = Field(1.0, gt=0.0, description="simulated time, s")
-    cfl: float = Field(0.3, gt=0.0, le=1.0, description="dt = cfl * min h/(c+|v|)")
+    cfl: float = Field(0.3, gt=0.0, le=CFL_MAX,
+                       description="dt = cfl * min h/(c+|v|); stable up to 0.8 (SPH) and 0.7 "
+                                   "(FEM), tested to 0.5 (docs/faults.md)")
     output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
     snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
     max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
@@ -307,6 +317,10 @@ class CaseConfig(_Section):
 
     @model_validator(mode="after")
     def _supported(self) -> "CaseConfig":
+        if self.method.name is MethodName.FEM and self.time.cfl > CFL_MAX_FEM:
+            raise ValueError(f"time.cfl = {self.time.cfl:g} with method.name = 'fem': the FEM "
+                             f"step is stable up to {CFL_MAX_FEM:g} (at 0.8 the energy balance "
+                             "was off by 54 %)")
         if self.method.name is MethodName.FEM and self.case.dimension != 3:
             raise ValueError("method.name = 'fem' with dimension = 2: the FEM solver has 8-node "
                              "hexahedra only (use dimension = 3)")
@@ -321,6 +335,16 @@ class CaseConfig(_Section):
         if self.case.dimension == 2 and self.environment.water:
             raise ValueError("environment.water = true: buoyancy needs dimension = 3")
         return self
+
+    def warnings(self) -> list[str]:
+        """Settings that are allowed but outside what was tested (printed by validate and
+        run, and kept in the summary)."""
+        out = []
+        if self.time.cfl > CFL_TESTED:
+            out.append(f"time.cfl = {self.time.cfl:g} is above {CFL_TESTED:g}, the largest "
+                       "step factor verified to keep the energy balance within 0.1 %: watch "
+                       "the energy_balance_error")
+        return out
 
     # convenience -----------------------------------------------------------------
     @property

@@ -23,6 +23,9 @@ FIXED_BYTES = 400e6
 FRAME_BYTES_PER_PARTICLE = 140      # one VTU frame (measured 137 B on paper-smooth at 0.25 m)
 RATE_PER_THREAD = {"symmetric": 0.9e6, "total_lagrangian": 0.6e6, "mls": 0.57e6, "fem": 0.8e6}
 THREAD_EFFICIENCY = 0.85
+# checkpoint.h5 (one file, replaced at each checkpoint): state, neighbour and support lists;
+# measured 1.2-1.4 kB a particle on the smooth column (symmetric, 0.25 and 0.125 m)
+CHECKPOINT_BYTES_PER_PARTICLE = 1400
 
 
 @dataclass(frozen=True)
@@ -33,10 +36,13 @@ class Estimate:
     disk_bytes: float
     wall_s: float
     threads: int
+    checkpoint_bytes: float = 0.0
 
     def line(self) -> str:
         return (f"{_count(self.particles)} particles, ~{_count(self.steps)} steps, memory ~"
-                f"{_size(self.memory_bytes)}, frames ~{_size(self.disk_bytes)}, wall ~"
+                f"{_size(self.memory_bytes)}, frames ~{_size(self.disk_bytes)}"
+                + (f", checkpoint ~{_size(self.checkpoint_bytes)}" if self.checkpoint_bytes
+                   else "") + ", wall ~"
                 f"{_duration(self.wall_s)} on {self.threads} thread"
                 f"{'s' if self.threads > 1 else ''} (an order of magnitude)")
 
@@ -67,7 +73,9 @@ def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
         int(case.time.end / case.time.snapshot_interval) + 1
     rate = RATE_PER_THREAD[case.method.name.value] * (1 + THREAD_EFFICIENCY * (threads - 1))
     return Estimate(n, steps, FIXED_BYTES + BYTES_PER_PARTICLE * n,
-                    FRAME_BYTES_PER_PARTICLE * n * frames, n * steps / rate, threads)
+                    FRAME_BYTES_PER_PARTICLE * n * frames, n * steps / rate, threads,
+                    CHECKPOINT_BYTES_PER_PARTICLE * n if case.time.checkpoint_interval > 0
+                    else 0.0)
 
 
 def check_fits(est: Estimate) -> None:

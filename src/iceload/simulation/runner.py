@@ -437,7 +437,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary.update(pressure.summary())
     if hasattr(solver, "summary"):           # FEM: elements, erosion (mass, energy), hourglass
         summary.update(solver.summary(state))
-    summary["warnings"] = _warnings(summary)
+    summary["warnings"] = case.warnings() + _warnings(summary)
     write_json(out / "summary.json", seal(summary, out))
     title = f"{case.case.name} - {case.method.name.value}, spacing {case.ice.spacing:g} m"
     if status != "completed":
