@@ -8,7 +8,7 @@ Public API::
 """
 from ._version import __version__
 from .config import CaseConfig, load_case
-from .errors import CaseError, IceloadError, SimulationBlowup
+from .errors import CaseError, IceloadError, RunInterrupted, SimulationBlowup
 
 version = __version__
 
@@ -21,5 +21,6 @@ def run(case, out_dir="results/run", progress=False, threads=None):
     return run_case(case, out_dir, progress=progress, threads=threads)
 
 
-__all__ = ["CaseConfig", "CaseError", "IceloadError", "SimulationBlowup", "__version__",
+__all__ = ["CaseConfig", "CaseError", "IceloadError", "RunInterrupted", "SimulationBlowup",
+           "__version__",
            "load_case", "run", "version"]

@@ -218,6 +218,10 @@ def main(argv=None) -> int:
     except OSError as exc:
         print(f"iceload: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as exc:      # verify, paper: the run in progress wrote its files
+        code = getattr(exc, "exit_code", 130)
+        print(f"iceload: {getattr(exc, 'message', 'interrupted')}", file=sys.stderr)
+        return code
 
 
 if __name__ == "__main__":

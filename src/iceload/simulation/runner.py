@@ -31,6 +31,7 @@ from ..sph.solver import SPHSolver
 from .integrator import kinetic_energy, max_speed
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
+from .threads import ThreadGovernor
 
 
 @dataclass
@@ -83,6 +84,16 @@ def _set_threads(threads):
         numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
 
 
+def _thread_governor(threads) -> ThreadGovernor:
+    """A fixed count when the caller gives one, else chosen while the run goes (threads.py)."""
+    import numba
+    most = numba.config.NUMBA_NUM_THREADS
+    if threads:
+        _set_threads(threads)
+        return ThreadGovernor(1, set_threads=lambda n: None)      # inactive
+    return ThreadGovernor(most)
+
+
 class _Signals:
     """SIGINT and SIGTERM during a run: noted, and acted on at the start of the next step, so
     that the run stops at a step boundary (its state whole: the stop checkpoint can be
@@ -103,6 +114,7 @@ LOCK_FILE = ".iceload.lock"
 # what a run writes (removed from a reused folder before a new run, so that no frame or row
 # of the previous run is left beside the new one)
 RUN_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv", "summary.json",
+               "checkpoint.h5", "checkpoint.h5.tmp",
                "loads.png", "displacement.png", "particles.pvd", "particles.pvd.tmp")
 RUN_FRAMES = ("particles_*.vtu", "structure_*.vtp")
 
@@ -267,7 +279,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
               resume=None, signals=None) -> RunResult:
     from . import checkpoint
     (out / "case.toml").write_text(case_to_toml(case))
-    _set_threads(threads)
+    governor = _thread_governor(threads)
     wall0 = time.perf_counter()
 
     if case.method.name is MethodName.FEM:
@@ -335,7 +347,6 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             vtk_w.resume([tuple(e) for e in resume.meta["vtk_entries"]])
         loop.wall_before = float(resume.meta.get("wall_s", 0.0))
     else:
-        (out / checkpoint.CHECKPOINT_FILE).unlink(missing_ok=True)
         for w in writers:
             w.open()
         pressure.open()
@@ -377,6 +388,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             if t_end - state.t < dt:
                 dt = max(t_end - state.t, 1e-3 * dt_stable)
             solver.step(state, control, dt)
+            governor.tick()
             reaction = structure.reaction(state)
             loop.interval_sum += reaction * dt
             loop.interval_time += dt
@@ -435,6 +447,9 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary = _summary(case, model, state, solver, energy, wall, dt_stable, figures,
                        references, status, message)
     summary.update(pressure.summary())
+    summary["threads_chosen"] = "auto" if threads is None else int(threads)
+    if governor.active:
+        summary.update(governor.summary())
     if hasattr(solver, "summary"):           # FEM: elements, erosion (mass, energy), hourglass
         summary.update(solver.summary(state))
     summary["warnings"] = case.warnings() + _warnings(summary)
