@@ -70,18 +70,21 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--end", type=float, default=0.3, help="simulated time of the demo (s)")
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--only", nargs="+", default=None, metavar="NAME",
+                    help="only these variants (their names as printed)")
     args = ap.parse_args()
+    variants = [v for v in VARIANTS if not args.only or v[0] in args.only]
     run_demo(0.002, 1, {}, False)                   # compile / load the cache
-    best = {name: float("inf") for name, *_ in VARIANTS}
+    best = {name: float("inf") for name, *_ in variants}
     for r in range(args.rounds):
-        for name, busy, threads, env in VARIANTS:
+        for name, busy, threads, env in variants:
             w, info = run_demo(args.end, threads, env, busy)
             best[name] = min(best[name], w)
             print(f"round {r + 1}: {name:58s} {w:7.1f} s {info}", flush=True)
-    quiet = best["quiet, 2 threads"]
+    quiet = best.get("quiet, 2 threads", float("nan"))
     print(f"\ndemo to t = {args.end:g} s, best of {args.rounds} rounds, {os.cpu_count()} CPUs")
     print("| variant | wall (s) | vs quiet 2 threads |\n|---|---|---|")
-    for name, *_ in VARIANTS:
+    for name, *_ in variants:
         print(f"| {name} | {best[name]:.1f} | {best[name] / quiet:.2f}x |")
 
 

@@ -26,7 +26,8 @@ SMALL = {"ice.spacing": 0.25, "time.end": 0.03, "time.ramp": 0.0,
          "time.output_interval": 5e-4}
 ROW_FILES = ("loads.csv", "energy.csv", "local_pressure.csv")
 # what may differ between a resumed and a straight run: timings and the seals over them
-VARYING = {"wall_time_s", "particle_steps_per_s", "outputs_sha256", "summary_sha256"}
+VARYING = {"wall_time_s", "particle_steps_per_s", "outputs_sha256", "summary_sha256",
+           "resumed_at"}
 
 
 def _same_outputs(a, b):
@@ -55,6 +56,7 @@ def _stop_and_resume(case_name, overrides, tmp_path, stop_at):
     assert ckpt.step == stop_at and ckpt.meta["reason"] == "stopped"
     resumed = run_case(case, part, threads=1, resume=ckpt)
     assert resumed.summary["status"] == "completed"
+    assert resumed.summary["resumed_at"] == [ckpt.t]
     _same_outputs(straight, part)
     return resumed
 

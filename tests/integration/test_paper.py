@@ -87,6 +87,24 @@ def test_a_hand_edited_run_is_not_reused(study, tmp_path):
         assert reusable(spec, run) is None
 
 
+def test_a_killed_run_is_resumed_from_its_checkpoint(study, tmp_path):
+    """A study run stopped half way (here by time.max_steps; SIGTERM and SIGKILL leave the
+    same checkpoint) goes on from its checkpoint when the study is called again, and ends
+    with the rows of the run that went straight through."""
+    from iceload.simulation.runner import run_case
+    out, specs, _, _ = study
+    spec = specs[0]
+    part = tmp_path / "again"
+    stopped = run_case(spec.case().with_overrides({"time.max_steps": 1500}),
+                       part / spec.name, threads=1)
+    assert stopped.summary["status"] == "stopped"
+    [o] = execute([spec], part, workers=1, progress=lambda s: None)
+    assert o.status == "completed", o.message
+    assert o.summary["resumed_at"] == [pytest.approx(stopped.summary["end_time"])]
+    assert (part / spec.name / "loads.csv").read_bytes() == \
+        (out / spec.name / "loads.csv").read_bytes()
+
+
 def test_paper_cli_rejects_unknown_shape(capsys):
     assert main(["paper", "--shapes", "cone"]) == 2
     assert "cone" in capsys.readouterr().err

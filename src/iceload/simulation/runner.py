@@ -273,6 +273,7 @@ class _Loop:
     shown_at: int = 0
     wall_before: float = 0.0          # wall time of the run before its last resume (s)
     dt0: float = 0.0
+    resumed_at: list = field(default_factory=list)   # t of each checkpoint resumed from
 
 
 def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
@@ -346,6 +347,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
         if vtk_w:
             vtk_w.resume([tuple(e) for e in resume.meta["vtk_entries"]])
         loop.wall_before = float(resume.meta.get("wall_s", 0.0))
+        loop.resumed_at = list(loop.resumed_at) + [resume.t]
     else:
         for w in writers:
             w.open()
@@ -447,6 +449,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary = _summary(case, model, state, solver, energy, wall, dt_stable, figures,
                        references, status, message)
     summary.update(pressure.summary())
+    summary["resumed_at"] = list(loop.resumed_at)
     summary["threads_chosen"] = "auto" if threads is None else int(threads)
     if governor.active:
         summary.update(governor.summary())

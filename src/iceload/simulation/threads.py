@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import time
 
-PERIOD_S = 1.0          # wall seconds a measurement period lasts (at least MIN_STEPS steps)
+PERIOD_S = 0.5          # wall seconds a measurement period lasts (at least MIN_STEPS steps)
 MIN_STEPS = 20
 FIRST_GAP = 1           # the other count is tried right after the first measured period
 SWITCH_GAP = 4          # periods before the next probe after a switch
@@ -63,7 +63,9 @@ class ThreadGovernor:
             self._start, self._steps = now, 0
             return
         self._steps += 1
-        if self._steps < MIN_STEPS or now - self._start < PERIOD_S:
+        # a probe lasts half a period: at the slow count it costs less
+        length = PERIOD_S * (0.5 if self.probing_from is not None else 1.0)
+        if self._steps < MIN_STEPS or now - self._start < length:
             return
         per_step = (now - self._start) / self._steps
         self._start, self._steps = now, 0
