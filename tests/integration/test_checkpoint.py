@@ -27,7 +27,8 @@ SMALL = {"ice.spacing": 0.25, "time.end": 0.03, "time.ramp": 0.0,
 ROW_FILES = ("loads.csv", "energy.csv", "local_pressure.csv")
 # what may differ between a resumed and a straight run: timings and the seals over them
 VARYING = {"wall_time_s", "particle_steps_per_s", "outputs_sha256", "summary_sha256",
-           "resumed_at"}
+           "resumed_at", "threads_chosen", "threads_at_end", "thread_switches",
+           "seconds_per_step_by_threads", "thread_periods"}
 
 
 def _same_outputs(a, b):
@@ -249,3 +250,21 @@ def test_walk_saves_every_array_and_restores_aliases():
     assert fresh["h"].steps == 1 and fresh["h"].first_contact == h.first_contact
     assert fresh["d"]["b"] is fresh["d"]["a"] and fresh["d"]["x"] == 1.5
     np.testing.assert_array_equal(fresh["h"]._rows.view(), h._rows.view())
+
+
+def test_the_thread_count_changes_no_bit(tmp_path, monkeypatch):
+    """What the thread governor relies on: 1 thread, 2 threads, and a run that switches
+    between them every few steps write the same rows (every reduction has a fixed order)."""
+    import numba
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one CPU: nothing to switch between")
+    import iceload.simulation.threads as th
+    case = iceload.load_case("demo", SMALL)
+    run_case(case, tmp_path / "one", threads=1)
+    run_case(case, tmp_path / "two", threads=2)
+    monkeypatch.setattr(th, "PERIOD_S", 0.0)       # a period every MIN_STEPS steps
+    monkeypatch.setattr(th, "BETTER", 10.0)        # every probe "wins": switch, switch back
+    switching = run_case(case, tmp_path / "auto", threads=None)
+    assert switching.summary["thread_switches"] >= 4
+    _same_outputs(tmp_path / "one", tmp_path / "two")
+    _same_outputs(tmp_path / "one", tmp_path / "auto")
