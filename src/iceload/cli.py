@@ -71,7 +71,8 @@ def _load(args):
 
 def _cmd_run(args) -> int:
     from .errors import RunInterrupted
-    from .simulation.runner import resume_case, run_case
+    from .simulation.checkpoint import resume_case
+    from .simulation.runner import run_case
     ckpt = None
     if args.resume is not None:
         from .config import parse_override

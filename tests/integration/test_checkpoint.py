@@ -17,7 +17,8 @@ import iceload
 from iceload.cli import main
 from iceload.errors import CaseError, RunInterrupted
 from iceload.simulation import checkpoint
-from iceload.simulation.runner import compatible_checkpoint, resume_case, run_case
+from iceload.simulation.checkpoint import compatible_checkpoint, resume_case
+from iceload.simulation.runner import run_case
 
 # 16 x 16 x 2 particles on the smooth column, about 950 steps; no ramp, so that by the stop
 # the ice is crushing (failed particles) and the neighbour list has been rebuilt

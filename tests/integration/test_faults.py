@@ -13,7 +13,7 @@ import trimesh
 import iceload
 from iceload.cli import main
 from iceload.errors import CaseError, SimulationBlowup
-from iceload.simulation.runner import LOCK_FILE, write_json
+from iceload.simulation.run_folder import LOCK_FILE, write_json
 
 SHORT = {"time.end": 0.004, "time.snapshot_interval": 0.0}
 

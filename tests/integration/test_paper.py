@@ -64,7 +64,7 @@ def test_a_hand_edited_run_is_not_reused(study, tmp_path):
     """A made-up peak in summary.json, or an edited loads.csv, is not taken into a table:
     the run's checksums no longer match, so the study runs it again."""
     import shutil
-    from iceload.simulation.runner import check_seal
+    from iceload.simulation.run_folder import check_seal
     from iceload.studies.paper import reusable
     out, specs, _, _ = study
     spec = specs[0]

@@ -18,6 +18,9 @@ another shape (a rebuilt neighbour list) replaces the attribute; arrays that wer
 when saved are one object again. The resumed run therefore carries on bit for bit: a run
 resumed from a checkpoint writes the same rows as one run straight through (tests).
 
+``resume_case`` and ``compatible_checkpoint`` say whether a folder's checkpoint can continue
+a case (`iceload run --resume`, and the study resuming its killed runs).
+
 The file is written to ``checkpoint.h5.tmp`` and renamed over ``checkpoint.h5``: a run killed
 while writing leaves the previous checkpoint whole.
 """
@@ -26,11 +29,14 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import tomllib
 from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
+from ..config.loader import apply_overrides, case_to_toml, validate_case, with_overrides
+from ..config.schema import CaseConfig
 from ..errors import CaseError
 
 CHECKPOINT_FILE = "checkpoint.h5"
@@ -222,3 +228,50 @@ def restore(roots: dict, ckpt: Checkpoint) -> None:
     except (AttributeError, KeyError, TypeError) as exc:
         raise CaseError(f"{ckpt.path}: does not fit this run's objects ({exc}); it was "
                         "written for another case or code") from None
+
+
+# the keys a resumed run may change (the rest must be the checkpoint's case)
+RESUME_KEYS = ("time.end", "time.max_steps", "time.checkpoint_interval")
+
+
+def _neutral(case: CaseConfig) -> str:
+    """The case's TOML with the keys a resume may change set to fixed values."""
+    return case_to_toml(with_overrides(case, {"time.end": 1.0, "time.max_steps": 0,
+                                              "time.checkpoint_interval": 0.0}))
+
+
+def resume_case(out_dir, overrides=None):
+    """(case, checkpoint) to continue the run in ``out_dir``: the checkpoint's case with
+    ``overrides`` (only RESUME_KEYS). CaseError (exit 2) when there is no usable checkpoint,
+    an override is not allowed, or the checkpoint is at or past the new end time."""
+    out = Path(out_dir)
+    overrides = dict(overrides or {})
+    bad = sorted(k for k in overrides if k not in RESUME_KEYS)
+    if bad:
+        raise CaseError(f"--resume: {', '.join(bad)} cannot change on resume (only "
+                        f"{', '.join(RESUME_KEYS)}): the run so far was computed with the "
+                        "checkpoint's case")
+    ckpt = read(out / CHECKPOINT_FILE)
+    data = apply_overrides(tomllib.loads(ckpt.meta["case_toml"]), overrides)
+    case = validate_case(data)
+    if ckpt.t >= case.time.end * (1.0 - 1e-12):
+        raise CaseError(f"the checkpoint in {str(out)!r} is at t = {ckpt.t:.6g} s, the case "
+                        f"ends at time.end = {case.time.end:g} s: give a later end, e.g. "
+                        f"--set time.end={2 * case.time.end:g}")
+    return case, ckpt
+
+
+def compatible_checkpoint(case: CaseConfig, out_dir):
+    """The checkpoint in ``out_dir`` if it can continue ``case`` (same case up to RESUME_KEYS,
+    same code, before the case's end), else None (a study resumes killed runs by this)."""
+    path = Path(out_dir) / CHECKPOINT_FILE
+    if not path.exists():
+        return None
+    try:
+        ckpt = read(path)
+        old = validate_case(tomllib.loads(ckpt.meta["case_toml"]))
+    except (CaseError, KeyError, ValueError):
+        return None
+    if _neutral(old) != _neutral(case) or ckpt.t >= case.time.end * (1.0 - 1e-12):
+        return None
+    return ckpt

@@ -4,11 +4,7 @@ No numerics here: it calls the solver's step and reads the state.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
-import os
-import socket
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -31,6 +27,7 @@ from ..sph.solver import SPHSolver
 from .integrator import kinetic_energy, max_speed
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
+from .run_folder import acquire_output, clear_previous_run, seal, write_json
 from .threads import ThreadGovernor
 
 
@@ -110,68 +107,6 @@ class _Signals:
         self.received = signum
 
 
-LOCK_FILE = ".iceload.lock"
-# what a run writes (removed from a reused folder before a new run, so that no frame or row
-# of the previous run is left beside the new one)
-RUN_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv", "summary.json",
-               "checkpoint.h5", "checkpoint.h5.tmp",
-               "loads.png", "displacement.png", "particles.pvd", "particles.pvd.tmp")
-RUN_FRAMES = ("particles_*.vtu", "structure_*.vtp")
-
-
-def _lock_owner(path: Path) -> dict:
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return {}
-
-
-def _owner_alive(owner: dict) -> bool:
-    """True unless the lock's process is known to be gone (same host, no such pid)."""
-    if owner.get("host") != socket.gethostname():
-        return bool(owner)                  # another host's run: cannot be checked
-    try:
-        os.kill(int(owner.get("pid", -1)), 0)
-    except ProcessLookupError:
-        return False
-    except (PermissionError, ValueError, OverflowError):
-        return True
-    return True
-
-
-def acquire_output(out: Path) -> Path:
-    """One run per output folder: create the lock (O_EXCL), taking over a stale one.
-    A folder in use by a live run is a user error (exit 2) naming that run."""
-    out.mkdir(parents=True, exist_ok=True)
-    lock = out / LOCK_FILE
-    for _ in range(2):
-        try:
-            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
-        except FileExistsError:
-            owner = _lock_owner(lock)
-            if _owner_alive(owner):
-                raise CaseError(f"output folder {str(out)!r} is in use by another iceload run "
-                                f"(pid {owner.get('pid', '?')} on {owner.get('host', '?')}, "
-                                f"since {owner.get('started', '?')}); choose another --out, or "
-                                f"remove {LOCK_FILE} there if no run is going") from None
-            lock.unlink(missing_ok=True)    # stale: its process is gone
-            continue
-        with os.fdopen(fd, "w") as fh:
-            json.dump({"pid": os.getpid(), "host": socket.gethostname(),
-                       "started": time.strftime("%Y-%m-%dT%H:%M:%S")}, fh)
-        return lock
-    raise CaseError(f"output folder {str(out)!r}: cannot take its lock {LOCK_FILE}")
-
-
-def clear_previous_run(out: Path) -> None:
-    """Remove what an earlier run wrote into this folder (only iceload's own outputs)."""
-    for name in RUN_OUTPUTS:
-        (out / name).unlink(missing_ok=True)
-    for pattern in RUN_FRAMES:
-        for f in (out / "vtk").glob(pattern):
-            f.unlink()
-
-
 def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
              resume=None) -> RunResult:
     """Run ``case`` into ``out_dir``. ``resume``: a checkpoint (checkpoint.read, of this
@@ -205,60 +140,6 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
     if status in ("interrupted", "terminated"):
         raise RunInterrupted(result.summary["message"], result)
     return result
-
-
-# the keys a resumed run may change (the rest must be the checkpoint's case)
-RESUME_KEYS = ("time.end", "time.max_steps", "time.checkpoint_interval")
-
-
-def _neutral(case: CaseConfig) -> str:
-    """The case's TOML with the keys a resume may change set to fixed values."""
-    from ..config.loader import with_overrides
-    return case_to_toml(with_overrides(case, {"time.end": 1.0, "time.max_steps": 0,
-                                              "time.checkpoint_interval": 0.0}))
-
-
-def resume_case(out_dir, overrides=None):
-    """(case, checkpoint) to continue the run in ``out_dir``: the checkpoint's case with
-    ``overrides`` (only RESUME_KEYS). CaseError (exit 2) when there is no usable checkpoint,
-    an override is not allowed, or the checkpoint is at or past the new end time."""
-    import tomllib
-    from ..config.loader import apply_overrides, validate_case
-    from . import checkpoint
-    out = Path(out_dir)
-    overrides = dict(overrides or {})
-    bad = sorted(k for k in overrides if k not in RESUME_KEYS)
-    if bad:
-        raise CaseError(f"--resume: {', '.join(bad)} cannot change on resume (only "
-                        f"{', '.join(RESUME_KEYS)}): the run so far was computed with the "
-                        "checkpoint's case")
-    ckpt = checkpoint.read(out / checkpoint.CHECKPOINT_FILE)
-    data = apply_overrides(tomllib.loads(ckpt.meta["case_toml"]), overrides)
-    case = validate_case(data)
-    if ckpt.t >= case.time.end * (1.0 - 1e-12):
-        raise CaseError(f"the checkpoint in {str(out)!r} is at t = {ckpt.t:.6g} s, the case "
-                        f"ends at time.end = {case.time.end:g} s: give a later end, e.g. "
-                        f"--set time.end={2 * case.time.end:g}")
-    return case, ckpt
-
-
-def compatible_checkpoint(case: CaseConfig, out_dir):
-    """The checkpoint in ``out_dir`` if it can continue ``case`` (same case up to RESUME_KEYS,
-    same code, before the case's end), else None (a study resumes killed runs by this)."""
-    from . import checkpoint
-    path = Path(out_dir) / checkpoint.CHECKPOINT_FILE
-    if not path.exists():
-        return None
-    try:
-        ckpt = checkpoint.read(path)
-        import tomllib
-        from ..config.loader import validate_case
-        old = validate_case(tomllib.loads(ckpt.meta["case_toml"]))
-    except (CaseError, KeyError, ValueError):
-        return None
-    if _neutral(old) != _neutral(case) or ckpt.t >= case.time.end * (1.0 - 1e-12):
-        return None
-    return ckpt
 
 
 @dataclass
@@ -472,71 +353,6 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
 
 STATUS_WORDS = {"blown_up": "blown up", "interrupted": "interrupted",
                 "terminated": "interrupted (SIGTERM)", "stopped": "stopped at max_steps"}
-
-
-def _finite_or_none(obj):
-    """NaN and inf -> None (JSON null): summary.json stays valid JSON for any run."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _finite_or_none(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite_or_none(v) for v in obj]
-    if isinstance(obj, np.generic):
-        return _finite_or_none(obj.item())
-    return obj
-
-
-SEALED_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv")
-
-
-def _sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
-
-
-def _summary_digest(summary: dict) -> str:
-    body = {k: v for k, v in _finite_or_none(summary).items() if k != "summary_sha256"}
-    return hashlib.sha256(json.dumps(body, sort_keys=True, allow_nan=False).encode()).hexdigest()
-
-
-def seal(summary: dict, out: Path) -> dict:
-    """The summary with the checksums of the run's outputs and of itself, so that a study
-    reuses a run only as it was written (``check_seal``)."""
-    sealed = dict(summary)
-    sealed["outputs_sha256"] = {n: _sha256(out / n) for n in SEALED_OUTPUTS if (out / n).exists()}
-    sealed["summary_sha256"] = _summary_digest(sealed)
-    return sealed
-
-
-def check_seal(out: Path) -> tuple[dict | None, str]:
-    """(summary, "") if ``out`` holds a run's summary and outputs as the run wrote them,
-    else (None, what differs)."""
-    try:
-        summary = json.loads((out / "summary.json").read_text())
-    except (OSError, ValueError) as exc:
-        return None, f"no readable summary.json ({exc})"
-    if not isinstance(summary, dict):
-        return None, "summary.json is not a JSON object"
-    if summary.get("summary_sha256") != _summary_digest(summary):
-        return None, "summary.json was changed after the run (its checksum differs)"
-    for name, digest in (summary.get("outputs_sha256") or {}).items():
-        f = out / name
-        if not f.exists() or _sha256(f) != digest:
-            return None, f"{name} was changed or removed after the run"
-    if summary.get("version") != __version__:
-        return None, f"written by iceload {summary.get('version')}, this is {__version__}"
-    return summary, ""
-
-
-def write_json(path: Path, data: dict) -> None:
-    """Strict JSON, written atomically (a temporary file renamed over the old one)."""
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(_finite_or_none(data), indent=2, allow_nan=False))
-    tmp.replace(path)
 
 
 class LocalPressure:

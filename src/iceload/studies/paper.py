@@ -250,7 +250,7 @@ def reusable(spec: RunSpec, run_dir: Path):
     recorded (a hand-edited summary.json or loads.csv is run again) and its iceload version
     this one."""
     from ..config.loader import case_to_toml, load_case
-    from ..simulation.runner import check_seal
+    from ..simulation.run_folder import check_seal
     toml = run_dir / "case.toml"
     if not toml.exists():
         return None
@@ -267,7 +267,8 @@ def reusable(spec: RunSpec, run_dir: Path):
 def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
     """Run one cell (in a Dask worker or here); never raises: failures are outcomes."""
     from ..errors import SimulationBlowup
-    from ..simulation.runner import compatible_checkpoint, run_case
+    from ..simulation.checkpoint import compatible_checkpoint
+    from ..simulation.runner import run_case
     t0 = time.perf_counter()
     out = Path(run_dir)
     try:
