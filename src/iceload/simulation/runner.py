@@ -200,8 +200,11 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     history = LoadHistory(case.time.load_filter, case.time.startup, case.time.ramp)
     loop = _Loop(next_out=out_dt, next_snap=snap_dt, next_checkpoint=ckpt_dt,
                  interval_sum=np.zeros(6), dt0=dt_stable)
+    # what a checkpoint saves; the one array of the frozen Model that changes (FEM nodal
+    # masses under erosion) by name
     roots = {"state": state, "solver": solver, "structure": structure, "history": history,
-             "pressure": pressure, "account": account, "loop": loop}
+             "pressure": pressure, "account": account, "loop": loop,
+             "model": {"mass": model.mass}}
     vertical = 2 if model.dim == 3 else 1
     status, message = "completed", ""
 
@@ -216,11 +219,10 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                 "files_sha256": {name: w.digest() for name, w in row_writers.items()},
                 "vtk_entries": [list(e) for e in vtk_w.entries] if vtk_w else [],
                 "wall_s": loop.wall_before + time.perf_counter() - wall0}
-        checkpoint.write(out / checkpoint.CHECKPOINT_FILE,
-                         {**roots, "model": {"mass": model.mass}}, meta)
+        checkpoint.write(out / checkpoint.CHECKPOINT_FILE, roots, meta)
 
     if resume is not None:
-        checkpoint.restore({**roots, "model": {"mass": model.mass}}, resume)
+        checkpoint.restore(roots, resume)
         files = resume.meta["files"]
         digests = resume.meta.get("files_sha256", {})
         for name, w in row_writers.items():
