@@ -112,9 +112,15 @@ def _cmd_run(args) -> int:
         iso = s.get("iso19906_crushing") or {}
         ref = (f" (ISO 19906 {min(iso.values()) / 1e6:.2f}-{max(iso.values()) / 1e6:.2f} MN)"
                if iso else "")
+        from .simulation.load_history import MIN_INDEPENDENT
+        err = s.get("mean_horizontal_force_stderr")
+        n_ind = s.get("steady_independent_samples") or 0.0
+        pm = (f" +- {err / 1e6:.3f}" + (" (a rough error: the steady part holds "
+                                        f"{n_ind:.1f} correlation times)"
+                                        if n_ind < MIN_INDEPENDENT else "")) if err else ""
         print(f"crushing peak {s['peak_horizontal_force'] / 1e6:.3f} MN at "
-              f"t = {s['time_of_peak']:.4f} s, steady mean {s['mean_horizontal_force'] / 1e6:.3f} "
-              f"MN{ref}; first contact {s['peak_first_contact'] / 1e6:.3f} MN; "
+              f"t = {s['time_of_peak']:.4f} s, steady mean {s['mean_horizontal_force'] / 1e6:.3f}"
+              f"{pm} MN{ref}; first contact {s['peak_first_contact'] / 1e6:.3f} MN; "
               f"{s['particles']} particles, {s['steps']} steps, {s['wall_time_s']:.1f} s wall; "
               f"results in {out}")
     for w in s.get("warnings", []):

@@ -122,3 +122,49 @@ def test_a_width_reached_only_at_the_end_is_no_steady_part():
     fig = h.figures(lambda t: 1.5 * t - 0.86, _circle_width())  # 90 %: 1.5 t - 0.86 = 0.564
     assert fig["steady_window"][0] == pytest.approx(fig["crushing_window_start"])
     assert "only at t = 0.95" in fig["steady_basis"]
+
+
+def _ar1(phi, n, seed):
+    rng = np.random.default_rng(seed)
+    e = rng.standard_normal(n)
+    x = np.empty(n)
+    x[0] = e[0] / math.sqrt(1.0 - phi * phi)
+    for k in range(1, n):
+        x[k] = phi * x[k - 1] + e[k]
+    return x
+
+
+@pytest.mark.parametrize("phi", [0.0, 0.5, 0.9])
+def test_integrated_time_of_an_ar1_process(phi):
+    """AR(1): rho(k) = phi^k, so tau = 1 + 2 sum phi^k = (1 + phi) / (1 - phi) (1, 3, 19)."""
+    from iceload.simulation.load_history import integrated_time
+    exact = (1.0 + phi) / (1.0 - phi)
+    got = np.mean([integrated_time(_ar1(phi, 20000, s)) for s in range(4)])
+    assert got == pytest.approx(exact, rel=0.15)
+
+
+def test_stderr_of_the_mean_covers_the_spread_of_independent_runs():
+    """The standard error estimated from one run matches the scatter of the means of many
+    independent runs of a correlated load (AR(1), tau = 9 bins)."""
+    from iceload.simulation.load_history import mean_uncertainty
+    phi, n, bin_w = 0.8, 4000, 1e-3
+    means, errs, taus = [], [], []
+    for seed in range(40):
+        f = 2.0e6 + 0.3e6 * _ar1(phi, n, seed)           # N, one value per 1 ms bin
+        t = bin_w * np.arange(1, n + 1)
+        impulse = np.cumsum(f * bin_w)
+        tt = np.concatenate([[0.0], t])
+        ii = np.concatenate([[0.0], impulse])
+        err, tau_s, n_ind = mean_uncertainty(tt, ii, 0.0, t[-1], bin_w)
+        means.append(impulse[-1] / t[-1])
+        errs.append(err)
+        taus.append(tau_s)
+        assert n_ind == pytest.approx(t[-1] / tau_s, rel=1e-6)
+    assert np.mean(taus) == pytest.approx(9e-3, rel=0.15)
+    assert np.std(means) == pytest.approx(np.mean(errs), rel=0.3)
+
+
+def test_uncertainty_needs_a_few_bins():
+    from iceload.simulation.load_history import mean_uncertainty
+    assert mean_uncertainty(np.array([0.0, 1e-3]), np.array([0.0, 1.0]), 0.0, 2e-3, 1e-3) \
+        == (None, None, None)

@@ -18,7 +18,14 @@ with ``time.output_interval`` (a peak read off 0.5 ms rows was 23 times the one 
   before t_s; its mean horizontal load (the time mean of the per-step resultant) is
   ``mean_horizontal_force``. When the width is not reached within the run, the steady part is
   the whole run after t_s and ``steady_basis`` says so; so it is when the width is reached
-  so late that less than MIN_STEADY (a fifth) of the run after t_s would be left.
+  so late that less than MIN_STEADY (a fifth) of the run after t_s would be left;
+- the **uncertainty of the steady mean** ``mean_horizontal_force_stderr``: crushing loads
+  fluctuate in correlated cycles (a window of a third of a second can differ from the next by
+  a factor 2), so the standard error is std sqrt(tau / N) over 1 ms bins with tau their
+  integrated autocorrelation time (``load_correlation_time_s``); N / tau is
+  ``steady_independent_samples``. With fewer than MIN_INDEPENDENT of them the error estimate
+  is itself rough (a run too short for its cycles; the CLI says so). Two runs' means differ
+  significantly only beyond about twice their combined error.
 
 It also integrates, per step, the horizontal force that failed (crushed) particles put on the
 structure, and the largest out-of-plane speed |v_z| of the ice, so that a user sees whether
@@ -33,6 +40,49 @@ from numba import njit
 
 WIDTH_FRACTION = 0.9     # steady part: nominal contact width >= 90 % of the full width
 MIN_STEADY = 0.2         # ... and lasting at least this share of the run after the start-up
+UNCERTAINTY_BIN = 1e-3   # s: bins of the steady load for its autocorrelation
+SOKAL_C = 5.0            # automatic window of the integrated autocorrelation time (Sokal)
+MIN_INDEPENDENT = 10.0   # fewer independent samples than this: the mean's error is itself rough
+
+
+def integrated_time(x, c: float = SOKAL_C) -> float:
+    """Integrated autocorrelation time of the series ``x`` in samples,
+    tau = 1 + 2 sum_k rho(k), the sum cut at the first window M >= c tau(M) (Sokal's automatic
+    windowing, A. Sokal, "Monte Carlo methods in statistical mechanics", 1997, sec. 3; the
+    estimator emcee uses). For uncorrelated samples tau = 1; the standard error of the mean of
+    N samples is std(x) sqrt(tau / N). Returns N when no window satisfies the rule (the series
+    is one correlated excursion: a single independent sample)."""
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    if n < 2:
+        return float(max(n, 1))
+    y = x - x.mean()
+    var = float(y @ y) / n
+    if var <= 0.0:
+        return 1.0
+    size = 1 << (2 * n - 1).bit_length()
+    f = np.fft.rfft(y, size)
+    acf = np.fft.irfft(f * np.conj(f), size)[:n] / (n * var)   # biased estimator, rho(0) = 1
+    taus = 2.0 * np.cumsum(acf) - 1.0
+    ok = np.arange(n) >= c * taus
+    if not ok.any():
+        return float(n)
+    return float(min(max(taus[np.argmax(ok)], 1.0), n))
+
+
+def mean_uncertainty(impulse_times, impulse, t0, t1, bin_width):
+    """(standard error of the time mean of F over [t0, t1], correlation time in s, number of
+    independent samples) from the cumulative impulse: F is averaged exactly over bins of
+    ``bin_width`` and the bins' integrated autocorrelation time gives the error."""
+    nb = int((t1 - t0) / bin_width)
+    if nb < 4:
+        return None, None, None
+    edges = t0 + bin_width * np.arange(nb + 1)
+    ie = np.interp(edges, impulse_times, impulse)
+    x = np.diff(ie) / bin_width
+    tau = integrated_time(x)
+    err = float(x.std() * math.sqrt(tau / nb))
+    return err, tau * bin_width, nb / tau
 
 
 @njit(cache=True)
@@ -228,8 +278,13 @@ class LoadHistory:
             steady = t >= t0
             out["peak_steady"] = float(fh[steady].max())
             out["std_horizontal_force"] = float(fh[steady].std())
+            err, tau_s, n_ind = mean_uncertainty(t, d[:, 3], t0, t1, UNCERTAINTY_BIN)
+            out["mean_horizontal_force_stderr"] = err
+            out["load_correlation_time_s"] = tau_s
+            out["steady_independent_samples"] = n_ind
         else:
             out.update(mean_horizontal_force=0.0, crushed_load_fraction=None, peak_steady=0.0,
-                       std_horizontal_force=0.0)
+                       std_horizontal_force=0.0, mean_horizontal_force_stderr=None,
+                       load_correlation_time_s=None, steady_independent_samples=None)
         out["max_out_of_plane_speed"] = float(d[late, 5].max()) if late.any() else 0.0
         return out

@@ -194,21 +194,24 @@ def _sustained(cells, means, means_study, shapes, methods, mode):
 
 def _runs(outcomes):
     lines = ["## Runs", "",
-             "| run | status | peak (MN) | at t (s) | mean (MN) | first contact (MN) | failed "
+             "| run | status | peak (MN) | at t (s) | mean (MN) | +- (MN) | first contact (MN) | failed "
              "| eroded mass | particles | steps | wall (s) | particle-steps/s | message |",
-             "|---" * 13 + "|"]
+             "|---" * 14 + "|"]
     for o in outcomes:
         s = o.summary
         eroded = s.get("eroded_mass_fraction")
         lines.append(
             f"| {o.spec.name} | {o.status} | {_mn(s.get('peak_horizontal_force'))} | "
             f"{s.get('time_of_peak', float('nan')):.3f} | {_mn(s.get('mean_horizontal_force'))} | "
-            f"{_mn(s.get('peak_first_contact'))} | "
+            f"{_mn(s.get('mean_horizontal_force_stderr'))} | {_mn(s.get('peak_first_contact'))} | "
             f"{100 * s.get('failed_fraction', float('nan')):.1f} % | "
             f"{'–' if eroded is None else f'{100 * eroded:.1f} %'} | {s.get('particles', '–')} | "
             f"{s.get('steps', '–')} | {s.get('wall_time_s', o.wall_time_s):.0f} | "
             f"{s.get('particle_steps_per_s', float('nan')):.3g} | {o.message or ''} |")
-    return lines + [""]
+    return lines + ["", "+-: the standard error of the steady mean, from the load's "
+                    "integrated autocorrelation time (crushing loads fluctuate in correlated "
+                    "cycles; two means differ significantly only beyond about twice their "
+                    "combined error).", ""]
 
 
 def _references(outcomes):
