@@ -8,7 +8,7 @@ crushing front touches it. The particles are split by their signed distance d to
 - in grid: inside the box of the structure's signed-distance grid, not in contact (the grid
   kind does its trilinear lookup there; the exact cylinder one square root);
 - outside: beyond the grid box (the grid kind returns at its bounds test).
-The contact pass (simulation.points.PointKinematics._contact_pass, i.e. contact.loops.
+The contact pass (motion.points.PointKinematics._contact_pass, i.e. contact.loops.
 contact_pass with the solver's arguments) is timed on all particles and on each group alone
 (a group smaller than --min-group tiled to that size); ns/particle of a group = (its time -
 the time of the pass on no particle, i.e. the parallel-launch overhead) / its size. There is
@@ -16,7 +16,7 @@ no near-structure restriction in the code: every particle of the set is visited 
 so the cost of the particles away from the structure is (ns/particle of "in grid" or
 "outside") x their number - linear in N.
 Also timed per step over all particles: the structure's load bookkeeping
-(contact.loops.record_structure_loads: faces and panels, serial) and the support reaction
+(structure.structure.record_structure_loads: faces and panels, serial) and the support reaction
 (structure.reaction, serial), and - unless --step-steps 0 - a full symmetric step of the
 case at t = 0 for scale.
 
@@ -33,9 +33,10 @@ from types import SimpleNamespace
 import numpy as np
 
 import common
-from iceload.contact.loops import ANALYTIC, record_structure_loads, sdf_arrays, signed_distances
+from iceload.contact.loops import ANALYTIC, sdf_arrays, signed_distances
 from iceload.model.builder import build
-from iceload.simulation.points import PointKinematics
+from iceload.motion.points import PointKinematics
+from iceload.structure.structure import record_structure_loads
 from iceload.sph.formulations import make_formulation
 
 

@@ -23,7 +23,7 @@ import common
 import iceload
 from iceload.config import parse_override
 from iceload.model.builder import build
-from iceload.simulation.integrator import max_speed
+from iceload.motion.integrator import max_speed
 from iceload.sph.formulations import make_formulation
 from iceload.sph.solver import SPHSolver
 

@@ -8,7 +8,7 @@ dx = 0.1 m, h = 1.2 dx, the demo's physics (plasticity and failure on), a random
 0.05 m/s, 20 steps a round per formulation, through the API every commit has (load_case,
 build, make_formulation, SPHSolver).
 
-    python benchmarks/bench_history.py 91bd930 HEAD [--rounds 2] [--workdir /tmp/iceload-wt]
+    python benchmarks/bench_history.py 91bd930 HEAD [--rounds 2] [--workdir DIR]
 """
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 import common
@@ -30,8 +31,9 @@ from iceload.model.builder import build
 from iceload.sph.formulations import make_formulation
 from iceload.sph.solver import SPHSolver
 out = {}
+size, steps = float(sys.argv[3]), int(sys.argv[4])
 for name in sys.argv[2].split(","):
-    case = iceload.load_case("demo", {"ice.spacing": 0.1, "ice.length": 6.0, "ice.width": 6.0,
+    case = iceload.load_case("demo", {"ice.spacing": 0.1, "ice.length": size, "ice.width": size,
                                       "ice.thickness": 0.5, "environment.gravity": 9.81})
     model, state, control, structure = build(case)
     form = make_formulation(name, model)
@@ -44,9 +46,9 @@ for name in sys.argv[2].split(","):
     best = 1e9
     for _ in range(3):
         t0 = time.perf_counter()
-        for _ in range(20):
+        for _ in range(steps):
             solver.step(state, control, dt)
-        best = min(best, (time.perf_counter() - t0) / 20)
+        best = min(best, (time.perf_counter() - t0) / steps)
     out[name] = best
 print(json.dumps(out))
 """
@@ -55,6 +57,8 @@ FORMS = "symmetric,total_lagrangian,mls"
 
 
 def worktree(repo: Path, commit: str, workdir: Path) -> Path:
+    if commit == ".":                  # the working tree itself, as it is
+        return repo
     sha = subprocess.run(["git", "-C", str(repo), "rev-parse", "--short", commit],
                          capture_output=True, text=True, check=True).stdout.strip()
     path = workdir / sha
@@ -66,11 +70,14 @@ def worktree(repo: Path, commit: str, workdir: Path) -> Path:
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("commits", nargs="+")
+    ap.add_argument("commits", nargs="+", help="commits to time ('.': the working tree)")
     common.thread_arg(ap)
     ap.add_argument("--rounds", type=int, default=2)
-    ap.add_argument("--workdir", default="/tmp/iceload-worktrees")
+    ap.add_argument("--workdir", default=os.path.join(tempfile.gettempdir(), "iceload-worktrees"))
+    ap.add_argument("--smoke", action="store_true",
+                    help="a 1 x 1 m sheet and 1 step: does the script still run (CI)")
     args = ap.parse_args()
+    size, steps = ("1.0", "1") if args.smoke else ("6.0", "20")
     repo = Path(__file__).resolve().parent.parent
     workdir = Path(args.workdir)
     workdir.mkdir(parents=True, exist_ok=True)
@@ -80,18 +87,19 @@ def main():
     for _ in range(args.rounds):
         for c, path in trees.items():
             env = dict(os.environ, PYTHONPATH=str(path / "src"))
-            p = subprocess.run([sys.executable, "-c", CHILD, str(args.threads), FORMS],
+            p = subprocess.run([sys.executable, "-c", CHILD, str(args.threads), FORMS, size, steps],
                                cwd=path, env=env, capture_output=True, text=True)
             if p.returncode != 0:
                 raise SystemExit(f"{c}: the child failed\n{p.stderr[-2000:]}")
             for name, t in json.loads(p.stdout.strip().splitlines()[-1]).items():
                 best[c][name] = min(best[c].get(name, 1e9), t)
             print(f"  done: {c} {path.name}", flush=True)
+    n_particles = 18000 if not args.smoke else 500     # 60 x 60 x 5 (10 x 10 x 5)
     rows = []
     for c in args.commits:
         b = best[c]
         rows.append((c, trees[c].name, *(f"{1e3 * b[f]:.2f}" for f in FORMS.split(",")),
-                     f"{18000 / b['symmetric'] / 1e6:.3f}"))
+                     f"{n_particles / b['symmetric'] / 1e6:.3f}"))
     common.print_table(("commit", "sha", "symmetric ms", "TL ms", "MLS ms", "sym M p-steps/s"),
                        rows)
 

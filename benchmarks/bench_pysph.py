@@ -47,7 +47,7 @@ from scipy.spatial import cKDTree
 
 import iceload
 from iceload.constitutive.elastic import p_wave_speed
-from iceload.model.materials import IceMaterial
+from iceload.constitutive.materials import IceMaterial
 from iceload.verification.common import base_case, make_solver
 
 import common

@@ -65,8 +65,8 @@ def child(args):
 
 
 def spawn_child(args, cache, out):
-    env = common.child_env(args.threads, NUMBA_CACHE_DIR=cache,
-                           BENCH_SPAWN=repr(common.monotonic()))
+    extra = {"NUMBA_CACHE_DIR": cache} if cache else {}
+    env = common.child_env(args.threads, BENCH_SPAWN=repr(common.monotonic()), **extra)
     argv = [sys.executable, __file__, "--child", "--case", args.case, "--out", out,
             "--threads", str(args.threads), "--steps", str(args.steps)]
     return common.run_child(argv, env)
@@ -90,6 +90,9 @@ def main():
     ap.add_argument("--case", default="demo", help="built-in case or TOML file (default demo)")
     ap.add_argument("--steps", type=int, default=10, help="step limit of the runs (default 10)")
     ap.add_argument("--full", action="store_true", help="also the whole case, warm cache")
+    ap.add_argument("--smoke", action="store_true",
+                    help="only the warm-cache child on the project's own Numba cache, no "
+                         "cold compile: does the script still run (CI)")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--out", default=None, help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -99,15 +102,15 @@ def main():
     common.header(args.threads, f", case {args.case}, {args.steps} steps")
     rows = []
     with tempfile.TemporaryDirectory(prefix="iceload-startup-") as tmp:
-        cache = str(Path(tmp) / "numba-cache")
-        for label in ("cold cache", "warm cache"):
+        cache = None if args.smoke else str(Path(tmp) / "numba-cache")
+        for label in ("warm cache",) if args.smoke else ("cold cache", "warm cache"):
             r, wall = spawn_child(args, cache, str(Path(tmp) / label.replace(" ", "-")))
             steps = max(r["steps"] - 1, 1)
             rows.append((label, r["import"], r["init"] - r["import"], r["first"] - r["init"],
                          1e3 * (r["last"] - r["first"]) / steps, r["end"] - r["last"], wall))
             print(f"  done: {label} ({wall:.1f} s)", flush=True)
-        runs = [("iceload run, warm", False)] + ([("iceload run, full, warm", True)]
-                                                 if args.full else [])
+        runs = [] if args.smoke else [("iceload run, warm", False)] + (
+            [("iceload run, full, warm", True)] if args.full else [])
         real = []
         for label, full in runs:
             out = Path(tmp) / label.replace(",", "").replace(" ", "-")

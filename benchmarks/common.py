@@ -140,7 +140,7 @@ def make_bench(case, perturb: float = 0.05, seed: int = 0, position=None) -> Ben
     lattice deforms (the stress update, plasticity and failure checks do real work).
     ``position`` (SPH only): particles of one's own instead of the case's ice sheet.
     dt = the solver's stable step at the perturbed speed."""
-    from iceload.simulation.integrator import max_speed
+    from iceload.motion.integrator import max_speed
     method = case.method.name.value
     if method == "fem":
         from iceload.fem.solver import make_fem_solver

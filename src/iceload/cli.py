@@ -167,7 +167,8 @@ def _cmd_verify(args) -> int:
 
 def _cmd_paper(args) -> int:
     from .config import load_case, parse_override
-    from .studies.paper import SENSITIVITY, parse_variant, plan, run_paper
+    from .studies.paper import SENSITIVITY, parse_variant, plan
+    from .studies.pipeline import run_paper
     overrides = dict(parse_override(s) for s in args.overrides)
     sensitivity = () if args.sensitivity is None else (args.sensitivity or list(SENSITIVITY))
     for name in sensitivity:

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 import iceload
-from iceload.constitutive.crushed import (LOOSE_STRAIN, crushed_return, drucker_prager_slope,
-                                          plane_strain_plateau, softening_strain)
+from iceload.constitutive.crushed import LOOSE_STRAIN, crushed_return, plane_strain_plateau
+from iceload.constitutive.crushed_parameters import drucker_prager_slope, softening_strain
 from iceload.constitutive.failure import CRUSHED
 from iceload.constitutive.ice import update_ice_stress
 from iceload.constitutive.plasticity import von_mises
-from iceload.model.materials import MAT_CRUSH_M, MAT_CRUSH_QR, MAT_CRUSH_SOFT, IceMaterial
+from iceload.constitutive.materials import MAT_CRUSH_M, MAT_CRUSH_QR, MAT_CRUSH_SOFT, IceMaterial
 
 QR = 1.2e6
 

@@ -200,7 +200,7 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     import numba
     from iceload.constitutive.failure import KEEP
     from iceload.fem.loops import SCRATCH_STRIDE, element_pass
-    from iceload.model.materials import IceMaterial
+    from iceload.constitutive.materials import IceMaterial
     case = load_case("demo", {"ice.material.yield_stress": 1e12,
                               "ice.failure.max_principal_stress": 1e30,
                               "ice.failure.max_shear_stress": 1e30})

@@ -19,7 +19,7 @@ from iceload.constitutive import (KEEP, PRESSURE_ONLY, REMOVE, ZERO_STRESS, jaum
                                   radial_return, von_mises)
 from iceload.constitutive.failure import failed_mode_code
 from iceload.constitutive.ice import update_ice_stress
-from iceload.model.materials import (MAT_C, MAT_DENSITY, MAT_EP, MAT_FAIL_P1, MAT_FAIL_VM, MAT_G,
+from iceload.constitutive.materials import (MAT_C, MAT_DENSITY, MAT_EP, MAT_FAIL_P1, MAT_FAIL_VM, MAT_G,
                                      MAT_K, MAT_YIELD, IceMaterial)
 
 E = 5.0e9

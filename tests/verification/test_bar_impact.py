@@ -1,4 +1,4 @@
-"""1D elastic ice bar on a rigid wall (PHYSICS.md section 4): contact stress rho c v0 and
+"""1D elastic ice bar on a rigid wall (docs/physics.md section 4): contact stress rho c v0 and
 contact time 2L/c, elastic rebound at v0, energy conserved."""
 import numpy as np
 import pytest

@@ -3,7 +3,7 @@
 Every section forbids unknown keys; values are range-checked; choices are Enums; every
 number must be finite (one rule for all floats and tuples: ``allow_inf_nan=False``, so an
 ``inf`` or ``nan`` can never reach a compiled loop, where it would spin or give dt = 0).
-Defaults are the study's values (Filatov 2022, PHYSICS.md section 1), so a case file
+Defaults are the study's values (Filatov 2022, docs/physics.md section 1), so a case file
 holds only what differs. Units are SI throughout.
 """
 from __future__ import annotations
@@ -234,7 +234,7 @@ class BeamSection(_Section):
 
 
 class PyramidsSection(_Section):
-    """Pyramidal ice-breaking add-ons around the column at the waterline (PHYSICS.md defaults)."""
+    """Pyramidal ice-breaking add-ons around the column at the waterline (docs/physics.md section 1)."""
     count: int = Field(8, ge=1, le=64)
     base_height: float = Field(1.5, gt=0.0, description="m, on the column surface")
     base_width: float = Field(0.75, gt=0.0, description="m, on the column surface")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from ..model.materials import MAT_EP, MAT_FAIL_P1, MAT_FAIL_VM, MAT_G, MAT_K, MAT_YIELD
+from .materials import MAT_EP, MAT_FAIL_P1, MAT_FAIL_VM, MAT_G, MAT_K, MAT_YIELD
 from .crushed import crushed_return
 from .elastic import jaumann_update
 from .failure import CRUSHED, KEEP, apply_failed_mode, has_failed

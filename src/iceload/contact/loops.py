@@ -146,14 +146,3 @@ def _distances(x, kind, radius, dim, origin, h, dist, grad, face, out):
             out[i] = cylinder_sdf(x[i, 0], x[i, 1], x[i, 2], radius, dim)[0]
         else:
             out[i] = sample(origin, h, dist, grad, face, x[i, 0], x[i, 1], x[i, 2])[0]
-
-
-def record_structure_loads(structure, state, dt):
-    """After the contact pass of a step: impulses per face and per panel (mesh structures),
-    then the structure's own step (a beam column moves). Shared by the SPH and FEM solvers."""
-    if structure.mesh is not None:
-        accumulate_faces(state.contact_force, state.contact_face, dt, structure.face_impulse)
-        accumulate_panels(state.contact_force, state.contact_point, state.contact_face,
-                          structure.panel_origin, structure.panel_size, dt,
-                          structure.panel_impulse)
-    structure.advance(state, dt)

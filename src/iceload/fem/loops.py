@@ -13,7 +13,7 @@ from numba import get_thread_id, njit, prange
 
 from ..constitutive.failure import CRUSHED, KEEP
 from ..constitutive.ice import advance_particle_stress
-from ..model.materials import MAT_C
+from ..constitutive.materials import MAT_C
 from .elements import (bulk_viscosity, characteristic_length, hex_gradient, hourglass_coefficient,
                        hourglass_force, internal_force, velocity_gradient)
 

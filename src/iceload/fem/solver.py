@@ -28,9 +28,10 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..contact.loops import record_structure_loads, sdf_arrays
-from ..simulation.integrator import drift
-from ..simulation.points import PointKinematics
+from ..contact.loops import sdf_arrays
+from ..motion.integrator import drift
+from ..motion.points import PointKinematics
+from ..structure.structure import record_structure_loads
 from .builder import build_fem
 from .loops import SCRATCH_STRIDE, element_pass, min_live, node_pass, remove_eroded_mass
 

@@ -11,7 +11,7 @@ from ..geometry.ice_sheet import sample_sheet
 from ..geometry.shapes import build_structure, front_x
 from ..structure.structure import build_structure_model
 from ..sph.kernels import kernel_code, kernel_w, support_factor
-from .materials import IceMaterial
+from ..constitutive.materials import IceMaterial
 from .model import Control, Model, State
 
 
@@ -25,7 +25,7 @@ def ice_bottom(case: CaseConfig) -> float:
 
 def ice_sheet_particles(case: CaseConfig, geometry=None):
     """Lattice of the case's ice field, its front edge ``ice.gap`` in front of the point of
-    the structure that the drifting ice reaches first (PHYSICS.md section 1)."""
+    the structure that the drifting ice reaches first (docs/physics.md section 1)."""
     ice = case.ice
     z0 = ice_bottom(case)
     if geometry is None or case.case.dimension == 2:

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .materials import IceMaterial
+from ..constitutive.materials import IceMaterial
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,7 @@ from ..model.model import ramp_integral
 from ..references import iso19906_range
 from ..sph.formulations import make_formulation
 from ..sph.solver import SPHSolver
-from .integrator import kinetic_energy, max_speed
+from ..motion.integrator import kinetic_energy, max_speed
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
 from .run_folder import acquire_output, clear_previous_run, seal, write_json
@@ -443,7 +443,7 @@ def _summary(case, model, state, solver, energy, wall, dt, figures, references,
              status, message) -> dict:
     n = model.num_particles
     fem = hasattr(solver, "energy_terms")
-    if fem:                      # "particles" are the elements for FEM (DESIGN.md section 1)
+    if fem:                      # "particles" are the elements for FEM (docs/contract.md, Outputs)
         n = solver.mesh.num_elements
     failed = solver.failed_fraction(state) if hasattr(solver, "failed_fraction") \
         else float(state.failed.mean())

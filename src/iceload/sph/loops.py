@@ -20,7 +20,7 @@ import math
 from numba import njit, prange
 
 from ..constitutive.ice import advance_particle_stress
-from ..model.materials import MAT_C
+from ..constitutive.materials import MAT_C
 from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.artificial_stress import artificial_stress_tensor
 from .physics.gradient import invert_correction

@@ -23,7 +23,7 @@ import math
 from numba import njit, prange
 
 from ..constitutive.ice import advance_particle_stress
-from ..model.materials import MAT_C
+from ..constitutive.materials import MAT_C
 from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.mls import mls_inverse, shape_gradient, stabilization_eta, velocity_deviation
 from .physics.viscosity import monaghan_pi

@@ -3,10 +3,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact.loops import record_structure_loads, sdf_arrays
+from ..contact.loops import sdf_arrays
 from ..neighbors.verlet import VerletSearch
-from ..simulation.integrator import drift
-from ..simulation.points import PointKinematics
+from ..motion.integrator import drift
+from ..motion.points import PointKinematics
+from ..structure.structure import record_structure_loads
 
 
 class SPHSolver(PointKinematics):

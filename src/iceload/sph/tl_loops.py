@@ -21,7 +21,7 @@ from numba import njit, prange
 
 from ..constitutive.failure import CRUSHED, KEEP
 from ..constitutive.ice import advance_particle_stress
-from ..model.materials import MAT_C
+from ..constitutive.materials import MAT_C
 from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.gradient import invert_correction
 from .physics.total_lagrangian import hourglass_coefficient, inverse3

@@ -10,11 +10,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact.loops import ANALYTIC, GRID, support_reaction
+from ..contact.loops import ANALYTIC, GRID, accumulate_faces, accumulate_panels, support_reaction
 from ..geometry.sdf import build_sdf
 from ..geometry.shapes import waterline_segments
 
 PANEL = 0.5          # m, side of the local-pressure panels
+
+
+def record_structure_loads(structure, state, dt):
+    """After the contact pass of a step: impulses per face and per panel (mesh structures),
+    then the structure's own step (a beam column moves). Shared by the SPH and FEM solvers."""
+    if structure.mesh is not None:
+        accumulate_faces(state.contact_force, state.contact_face, dt, structure.face_impulse)
+        accumulate_panels(state.contact_force, state.contact_point, state.contact_face,
+                          structure.panel_origin, structure.panel_size, dt,
+                          structure.panel_impulse)
+    structure.advance(state, dt)
 
 
 class RigidStructure:

@@ -346,23 +346,3 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
         client.close()
         if cluster is not None:
             cluster.close()
-
-
-def run_paper(out_dir="results/paper", shapes=None, methods=None, overrides=None,
-              workers: int = 2, scheduler: str | None = None, progress=print,
-              sensitivity=(), study_setting=True):
-    """Plan, execute and report, then the sensitivity runs (names from SENSITIVITY) of the
-    formulations that differ from the study and the report again; returns (outcomes with
-    the sensitivity runs after the study's, path of report.md)."""
-    from .report import write_report
-    t0 = time.perf_counter()
-    specs = plan(shapes, methods, overrides, study_setting)
-    outcomes = execute(specs, out_dir, workers, scheduler, progress=progress)
-    report = write_report(out_dir, outcomes, overrides or {}, time.perf_counter() - t0)
-    extra = sensitivity_plan(list(sensitivity), outcomes, overrides) if sensitivity else []
-    if extra:
-        progress(f"sensitivity: {len(extra)} runs for "
-                 f"{', '.join(differing_methods(outcomes))}")
-        outcomes = outcomes + execute(extra, out_dir, workers, scheduler, progress=progress)
-        report = write_report(out_dir, outcomes, overrides or {}, time.perf_counter() - t0)
-    return outcomes, report

@@ -1,4 +1,4 @@
-"""1D elastic ice bar on a rigid wall (PHYSICS.md section 4): contact stress rho c v0, contact
+"""1D elastic ice bar on a rigid wall (docs/physics.md section 4): contact stress rho c v0, contact
 time 2L/c, energy balance."""
 from __future__ import annotations
 

@@ -20,7 +20,8 @@ import math
 
 import numpy as np
 
-from ..constitutive.crushed import drucker_prager_slope, plane_strain_plateau
+from ..constitutive.crushed import plane_strain_plateau
+from ..constitutive.crushed_parameters import drucker_prager_slope
 from .common import Check, base_case, make_solver
 
 THICKNESS = 0.5

@@ -1,7 +1,7 @@
 """Total Lagrangian renormalized SPH (LS-DYNA FORM 8) for elastic-plastic ice.
 
 After Vignjevic, Reveles & Campbell (2006), Ganzenmueller (2015) and LAMMPS TLSPH
-(formulations.md sections 1.4 and 3.3). The kernel lives in the reference configuration
+(docs/formulations.md sections 1.4 and 3.3). The kernel lives in the reference configuration
 X = model.position0: the bonds (pairs with |X_i - X_j| < support) are found once, here, with
 VerletSearch(support, 0) on X, and W0_ij, g_ij = grad_X W0_ij never change; h = model.h.
 The solver's current-configuration Verlet list (``nlist``) is ignored.

@@ -10,8 +10,9 @@ from dataclasses import astuple, dataclass, fields
 
 import numpy as np
 
-from ..constitutive.elastic import lame_constants, p_wave_speed
-from ..constitutive.plasticity import plastic_modulus
+from .crushed_parameters import drucker_prager_slope, softening_strain
+from .elastic import lame_constants, p_wave_speed
+from .plasticity import plastic_modulus
 
 
 @dataclass(frozen=True)
@@ -32,7 +33,6 @@ class IceMaterial:
     def from_config(cls, mat, fail, crushed=None, spacing: float = 0.0) -> "IceMaterial":
         """From the case's ice.material, ice.failure and (optional) ice.crushed sections;
         ``spacing`` is the crack band's width l_c (the particle spacing or element size)."""
-        from ..constitutive.crushed import drucker_prager_slope, softening_strain
         G, K = lame_constants(mat.youngs_modulus, mat.poisson_ratio)
         vm = math.sqrt(3.0) * fail.max_shear_stress
         extra = {}
