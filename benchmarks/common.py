@@ -27,8 +27,9 @@ import numba
 import numpy as np
 
 import iceload
+from iceload.config.methods import METHOD_NAMES
 
-FORMULATIONS = ("symmetric", "total_lagrangian", "mls", "fem")
+FORMULATIONS = METHOD_NAMES          # every registered method (iceload.config.methods)
 DEFAULT_LATTICE = (60, 60, 5)
 DEFAULT_DX = 0.1
 
@@ -141,7 +142,7 @@ def make_bench(case, perturb: float = 0.05, seed: int = 0, position=None) -> Ben
     ``position`` (SPH only): particles of one's own instead of the case's ice sheet.
     dt = the solver's stable step at the perturbed speed."""
     from iceload.motion.integrator import max_speed
-    method = case.method.name.value
+    method = case.method.name
     if method == "fem":
         from iceload.fem.solver import make_fem_solver
         model, state, control, structure, solver, dt = make_fem_solver(case)

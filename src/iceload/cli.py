@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .config.methods import METHOD_NAMES
 from .errors import CaseError, IceloadError, SimulationBlowup
 
 
@@ -42,7 +43,7 @@ def _parser() -> argparse.ArgumentParser:
     pa.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                     help="override applied to every run, e.g. --set ice.spacing=0.25")
     pa.add_argument("--methods", nargs="+", default=None,
-                    help="symmetric total_lagrangian mls fem (default: all)")
+                    help=f"{' '.join(METHOD_NAMES)} (default: all)")
     pa.add_argument("--shapes", nargs="+", default=None,
                     help="smooth pyramids ring (default: all)")
     pa.add_argument("--sensitivity", nargs="*", default=None, metavar="VARIANT",
@@ -89,7 +90,7 @@ def _cmd_run(args) -> int:
     if not args.quiet:
         from .simulation.estimate import estimate
         start = f" (resumed at t = {ckpt.t:.6g} s, step {ckpt.step})" if ckpt else ""
-        print(f"iceload: {case.case.name}, {case.method.name.value}, spacing "
+        print(f"iceload: {case.case.name}, {case.method.name}, spacing "
               f"{case.ice.spacing:g} m, {case.time.end:g} s -> {out}{start}\n"
               f"iceload: {estimate(case, args.threads).line()}", file=sys.stderr)
     try:

@@ -161,14 +161,14 @@ def test_builtin_cases_load():
 def test_demo_case_is_a_valid_3d_symmetric_case():
     case = iceload.load_case("demo")
     assert case.case.dimension == 3
-    assert case.method.name is MethodName.SYMMETRIC
+    assert case.method.name == MethodName.SYMMETRIC == "symmetric"
     assert case.ice.length >= case.ice.spacing and case.ice.width >= case.ice.spacing
 
 
 def test_paper_smooth_has_the_study_numbers():
     case = iceload.load_case("paper-smooth")
     assert case.case.dimension == 3
-    assert case.method.name is MethodName.SYMMETRIC
+    assert case.method.name == MethodName.SYMMETRIC == "symmetric"
     assert case.method.kernel is KernelName.CUBIC
     # the crushed-ice model by default; the study's own setting stays selectable
     assert case.method.failed_particles is FailedParticles.CRUSHED

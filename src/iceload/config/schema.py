@@ -13,17 +13,17 @@ from enum import Enum
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from .methods import METHOD_NAMES, METHODS, method_spec, registered
+
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, use_enum_values=False,
                               validate_default=True, allow_inf_nan=False)
 
 
-class MethodName(str, Enum):
-    SYMMETRIC = "symmetric"
-    TOTAL_LAGRANGIAN = "total_lagrangian"
-    MLS = "mls"
-    FEM = "fem"
+# the built-in methods as an enumeration, for code that lists them; method.name itself is a
+# string checked against the registry (config/methods.py), so a registered plug-in is valid
+MethodName = Enum("MethodName", {n.upper(): n for n in METHOD_NAMES}, type=str)
 
 
 class KernelName(str, Enum):
@@ -76,9 +76,9 @@ class CaseSection(_Section):
 
 # time-step factor: the largest that ran stably on the smooth column (0.25 m, 0.1 s, no ramp:
 # the first-contact impact and crushing) for every SPH formulation (1.0 blew up within 20
-# steps) and for FEM (0.8 gave a 54 % energy error); above CFL_TESTED a warning
-CFL_MAX = 0.8
-CFL_MAX_FEM = 0.7
+# steps) and for FEM (0.8 gave a 54 % energy error; each method's limit is its registry
+# entry's cfl_max); above CFL_TESTED a warning
+CFL_MAX = max(m.cfl_max for m in METHODS.values())
 CFL_TESTED = 0.5
 
 
@@ -107,7 +107,15 @@ class TimeSection(_Section):
 
 
 class MethodSection(_Section):
-    name: MethodName = MethodName.SYMMETRIC
+    @field_validator("name")
+    @classmethod
+    def _known_method(cls, v):
+        if v not in registered():
+            raise ValueError(f"unknown method {v!r}: one of {', '.join(registered())}")
+        return v
+
+    name: str = Field("symmetric", description="the method: " + ", ".join(METHOD_NAMES)
+                      + " (or one added with iceload.config.methods.register)")
     kernel: KernelName = KernelName.CUBIC
     smoothing_factor: float = Field(
         1.2, ge=1.0, le=2.0,
@@ -317,16 +325,20 @@ class CaseConfig(_Section):
 
     @model_validator(mode="after")
     def _supported(self) -> "CaseConfig":
-        if self.method.name is MethodName.FEM and self.time.cfl > CFL_MAX_FEM:
-            raise ValueError(f"time.cfl = {self.time.cfl:g} with method.name = 'fem': the FEM "
-                             f"step is stable up to {CFL_MAX_FEM:g} (at 0.8 the energy balance "
-                             "was off by 54 %)")
-        if self.method.name is MethodName.FEM and self.case.dimension != 3:
-            raise ValueError("method.name = 'fem' with dimension = 2: the FEM solver has 8-node "
-                             "hexahedra only (use dimension = 3)")
-        if self.method.name is MethodName.FEM and self.environment.water:
-            raise ValueError("environment.water = true with method.name = 'fem': buoyancy on "
-                             "FEM nodes is not available yet (use water = false)")
+        spec = method_spec(self.method.name)
+        if self.time.cfl > spec.cfl_max:
+            raise ValueError(f"time.cfl = {self.time.cfl:g} with method.name = {spec.name!r}: "
+                             f"the {spec.label} step is stable up to {spec.cfl_max:g}"
+                             + (" (at 0.8 the energy balance was off by 54 %)"
+                                if spec.name == "fem" else ""))
+        if self.case.dimension not in spec.dimensions:
+            raise ValueError(f"method.name = {spec.name!r} with dimension = "
+                             f"{self.case.dimension}: it supports dimension "
+                             f"{' or '.join(map(str, spec.dimensions))}"
+                             + (" (8-node hexahedra only)" if spec.name == "fem" else ""))
+        if self.environment.water and not spec.water:
+            raise ValueError(f"environment.water = true with method.name = {spec.name!r}: "
+                             "buoyancy is not available for it yet (use water = false)")
         if self.case.dimension == 2 and (self.structure.shape is not StructureShape.CYLINDER
                                          or self.structure.model is not StructureModel.RIGID):
             raise ValueError(f"structure.shape = {self.structure.shape.value!r}, model = "

@@ -83,7 +83,7 @@ def build_fem(case, centres=None, boundary=None, velocity=None):
         "fem_volume0": vol0,
         "fem_density": np.full(ne, rho0),
         "fem_mass": element_mass,
-        "fem_conn": mesh.conn,          # for the VTU writer (io.vtk.element_cells)
+        "fem_conn": mesh.conn,          # for the VTU writer (FEMSolver.vtk_cells)
     })
     return model, state, control, structure, mesh
 

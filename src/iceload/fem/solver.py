@@ -29,6 +29,8 @@ import numba
 import numpy as np
 
 from ..contact.loops import sdf_arrays
+from ..io.csv import FEM_ENERGY_COLUMNS
+from ..io.vtk import von_mises_field
 from ..motion.integrator import drift
 from ..motion.points import PointKinematics
 from ..structure.structure import record_structure_loads
@@ -150,6 +152,14 @@ class FEMSolver(PointKinematics):
 
 
     # ------------------------------------------------------------------ reporting
+    # the solver protocol the runner reads (sph/solver.py SPHSolver has the same)
+    energy_columns = FEM_ENERGY_COLUMNS
+
+    @property
+    def num_units(self) -> int:
+        """The summary's "particles" and the particle-steps count elements."""
+        return self.mesh.num_elements
+
     def energy_terms(self, state) -> dict:
         """What the runner's energy account reads instead of the SPH per-particle sums (J)."""
         ex = state.extra
@@ -162,6 +172,21 @@ class FEMSolver(PointKinematics):
                           "removed_mass": self.removed_mass,
                           "eroded_energy": self.eroded_energy,
                           "eroded_kinetic": self.eroded_kinetic}}
+
+    def vtk_cells(self, state):
+        """FEM frames: the elements not eroded as VTK hexahedra (node order of fem.elements, the
+        VTK order) and their own stress, von Mises, plastic strain and density."""
+        ex = state.extra
+        live = ex["fem_eroded"] == 0
+        stress = ex["fem_stress"][live]
+        data = {"stress": stress.reshape(-1, 9), "von_mises": von_mises_field(stress),
+                "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
+                "plastic_strain": ex["fem_plastic_strain"][live],
+                "crushed_strain": ex["fem_crush"][live, 0],
+                "failed": ex["fem_failed"][live].astype(np.int32)}
+        if "fem_density" in ex:
+            data["density"] = ex["fem_density"][live]
+        return [("hexahedron", ex["fem_conn"][live])], {k: [v] for k, v in data.items()}
 
     def crushed_points(self, state) -> np.ndarray:
         """Nodes all of whose live elements have failed (their contact force is the crushed

@@ -13,7 +13,8 @@ from .vtp import write_vtp
 
 
 
-def _von_mises(stress: np.ndarray) -> np.ndarray:
+def von_mises_field(stress: np.ndarray) -> np.ndarray:
+    """Von Mises stress of (n, 3, 3) stresses."""
     p = np.trace(stress, axis1=1, axis2=2) / 3.0
     dev = stress - p[:, None, None] * np.eye(3)
     return np.sqrt(1.5 * np.einsum("nij,nij->n", dev, dev))
@@ -25,7 +26,7 @@ def particle_fields(model, state) -> dict[str, np.ndarray]:
         "displacement": state.position - model.position0,
         "velocity": state.velocity,
         "stress": stress.reshape(-1, 9),
-        "von_mises": _von_mises(stress),
+        "von_mises": von_mises_field(stress),
         "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
         "plastic_strain": state.plastic_strain,
         "crushed_strain": state.crush[:, 0],
@@ -36,29 +37,16 @@ def particle_fields(model, state) -> dict[str, np.ndarray]:
     }
 
 
-def element_cells(state):
-    """FEM frames: the elements not eroded as VTK hexahedra (node order of fem.elements, the
-    VTK order) and their own stress, von Mises, plastic strain and density."""
-    ex = state.extra
-    live = ex["fem_eroded"] == 0
-    stress = ex["fem_stress"][live]
-    data = {"stress": stress.reshape(-1, 9), "von_mises": _von_mises(stress),
-            "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
-            "plastic_strain": ex["fem_plastic_strain"][live],
-            "crushed_strain": ex["fem_crush"][live, 0],
-            "failed": ex["fem_failed"][live].astype(np.int32)}
-    if "fem_density" in ex:
-        data["density"] = ex["fem_density"][live]
-    return [("hexahedron", ex["fem_conn"][live])], {k: [v] for k, v in data.items()}
-
-
 class VTKWriter:
     """particles.pvd + vtk/particles_NNNNN.vtu, and vtk/structure_NNNNN.vtp with the contact
     pressure on every face of the structure (mean over the last output interval, peak so far,
     impulse so far) as part 1 of the same time step."""
 
-    def __init__(self, out_dir, structure=None):
+    def __init__(self, out_dir, structure=None, cells=None):
+        """``cells(state)``: the frame's VTK cells and cell data (a mesh method's elements),
+        or None for vertices (particles); the solver's ``vtk_cells``."""
         self.out_dir = Path(out_dir)
+        self.cells = cells
         self.vtk_dir = self.out_dir / "vtk"
         self.structure = structure if getattr(structure, "mesh", None) is not None else None
         self.entries: list[tuple[float, str, str | None]] = []
@@ -70,8 +58,9 @@ class VTKWriter:
         k = len(self.entries)
         name = f"particles_{k:05d}.vtu"
         x = frame.state.position
-        if "fem_conn" in frame.state.extra:      # FEM: the live hexahedra with element data
-            cells, cell_data = element_cells(frame.state)
+        own = self.cells(frame.state) if self.cells is not None else None
+        if own is not None:                      # e.g. FEM: the live hexahedra, element data
+            cells, cell_data = own
         else:
             cells = [("vertex", np.arange(x.shape[0]).reshape(-1, 1))]
             cell_data = None

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..config.methods import method_spec
 from ..config.schema import CaseConfig
 from ..constitutive.elastic import p_wave_speed
 from ..sph.kernels import kernel_code, support_factor
@@ -21,7 +22,6 @@ from ..system import physical_memory
 BYTES_PER_PARTICLE = 2048
 FIXED_BYTES = 400e6
 FRAME_BYTES_PER_PARTICLE = 140      # one VTU frame (measured 137 B on paper-smooth at 0.25 m)
-RATE_PER_THREAD = {"symmetric": 0.9e6, "total_lagrangian": 0.6e6, "mls": 0.57e6, "fem": 0.8e6}
 THREAD_EFFICIENCY = 0.85
 # checkpoint.h5 (one file, replaced at each checkpoint): state, neighbour and support lists;
 # measured 1.2-1.4 kB a particle on the smooth column (symmetric, 0.25 and 0.125 m)
@@ -71,7 +71,7 @@ def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
     steps = step_count(case)
     frames = 0 if case.time.snapshot_interval <= 0 else \
         int(case.time.end / case.time.snapshot_interval) + 1
-    rate = RATE_PER_THREAD[case.method.name.value] * (1 + THREAD_EFFICIENCY * (threads - 1))
+    rate = method_spec(case.method.name).rate_per_thread * (1 + THREAD_EFFICIENCY * (threads - 1))
     return Estimate(n, steps, FIXED_BYTES + BYTES_PER_PARTICLE * n,
                     FRAME_BYTES_PER_PARTICLE * n * frames, n * steps / rate, threads,
                     CHECKPOINT_BYTES_PER_PARTICLE * n if case.time.checkpoint_interval > 0

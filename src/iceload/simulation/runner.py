@@ -13,10 +13,11 @@ import numpy as np
 
 from .._version import __version__
 from ..config.loader import case_to_toml
-from ..config.schema import CaseConfig, MethodName
+from ..config.methods import method_spec
+from ..config.schema import CaseConfig
 from ..errors import CaseError, RunInterrupted, SimulationBlowup
 from ..io.base import Frame
-from ..io.csv import FEM_ENERGY_COLUMNS, EnergyWriter, LoadsWriter, RowWriter, read_csv
+from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
 from ..io.vtk import VTKWriter
 from ..model.builder import build
@@ -49,7 +50,7 @@ class EnergyAccount:
 
     def __call__(self, state) -> dict:
         ke = kinetic_energy(state.velocity, self.model.mass)
-        terms = self.solver.energy_terms(state) if hasattr(self.solver, "energy_terms") else None
+        terms = self.solver.energy_terms(state)
         if terms is None:
             internal = float(state.stress_work.sum())
             plastic = float(state.plastic_work.sum())
@@ -157,6 +158,21 @@ class _Loop:
     resumed_at: list = field(default_factory=list)   # t of each checkpoint resumed from
 
 
+def build_solver(case: CaseConfig):
+    """(model, state, control, structure, solver) of the case's method, by its registry
+    entry: an SPH formulation on the particle model, or a mesh method on the sheet's mesh."""
+    spec = method_spec(case.method.name)
+    if spec.is_sph:
+        model, state, control, structure = build(case)
+        formulation = make_formulation(spec.name, model, case.method)
+        return model, state, control, structure, SPHSolver(
+            model, formulation, case.method.neighbor_skin, structure)
+    from ..fem.builder import build_fem
+    model, state, control, structure, mesh = build_fem(case)
+    return model, state, control, structure, spec.load()(
+        model, mesh, structure, **spec.options_from(case.method))
+
+
 def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
               resume=None, signals=None) -> RunResult:
     from . import checkpoint
@@ -164,16 +180,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     governor = _thread_governor(threads)
     wall0 = time.perf_counter()
 
-    if case.method.name is MethodName.FEM:
-        from ..fem.builder import build_fem
-        from ..fem.solver import FEMSolver
-        model, state, control, structure, mesh = build_fem(case)
-        solver = FEMSolver(model, mesh, structure, case.method.hourglass,
-                           case.method.erosion_mass, case.method.erosion_min_length)
-    else:
-        model, state, control, structure = build(case)
-        formulation = make_formulation(case.method.name, model, case.method)
-        solver = SPHSolver(model, formulation, case.method.neighbor_skin, structure)
+    model, state, control, structure, solver = build_solver(case)
     cfl = case.time.cfl
     dt_stable = solver.stable_dt(state, cfl, max_speed(state.velocity))
     if not (math.isfinite(dt_stable) and dt_stable > 0.0):
@@ -186,8 +193,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     references = iso19906_range(width, case.ice.thickness) if model.dim == 3 else {}
     pressure = LocalPressure(structure, out)
     loads_w = LoadsWriter(out)
-    energy_w = EnergyWriter(out, FEM_ENERGY_COLUMNS if hasattr(solver, "energy_terms") else ())
-    vtk_w = VTKWriter(out, structure) if case.time.snapshot_interval > 0 else None
+    energy_w = EnergyWriter(out, solver.energy_columns)
+    vtk_w = VTKWriter(out, structure, solver.vtk_cells) if case.time.snapshot_interval > 0 else None
     writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
     row_writers = {"loads.csv": loads_w, "energy.csv": energy_w}
     if pressure.writer is not None:
@@ -336,15 +343,14 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary["threads_chosen"] = "auto" if threads is None else int(threads)
     if governor.active:
         summary.update(governor.summary())
-    if hasattr(solver, "summary"):           # FEM: elements, erosion (mass, energy), hourglass
-        summary.update(solver.summary(state))
+    summary.update(solver.summary(state))    # the method's own (FEM: elements, erosion, ...)
     summary["warnings"] = case.warnings() + _warnings(summary)
     write_json(out / "summary.json", seal(summary, out))
-    title = f"{case.case.name} - {case.method.name.value}, spacing {case.ice.spacing:g} m"
+    title = f"{case.case.name} - {case.method.name}, spacing {case.ice.spacing:g} m"
     if status != "completed":
         title += f" ({STATUS_WORDS.get(status, status)} at t = {state.t:.3f} s)"
     plot_loads(loads, out / "loads.png", title, references, history.series(), figures)
-    outline = structure.waterline_outline() if hasattr(structure, "waterline_outline") else None
+    outline = structure.waterline_outline()
     plot_displacement(model, state, out / "displacement.png",
                       f"{title}\nat t = {state.t:.3f} s", outline,
                       control.drive_displacement(state.t), solver.crushed_points(state))
@@ -432,7 +438,7 @@ def _drive_depth(case, control):
 
 def _width_info(case, structure, dim):
     """The structure's waterline section for the steady part (None in 2D: a flat wall)."""
-    if dim != 3 or not hasattr(structure, "waterline_outline"):
+    if dim != 3:
         return None
     from ..model.builder import ice_bottom
     z = ice_bottom(case) + 0.5 * case.ice.thickness
@@ -441,16 +447,13 @@ def _width_info(case, structure, dim):
 
 def _summary(case, model, state, solver, energy, wall, dt, figures, references,
              status, message) -> dict:
-    n = model.num_particles
-    fem = hasattr(solver, "energy_terms")
-    if fem:                      # "particles" are the elements for FEM (docs/contract.md, Outputs)
-        n = solver.mesh.num_elements
-    failed = solver.failed_fraction(state) if hasattr(solver, "failed_fraction") \
-        else float(state.failed.mean())
-    last = {k: float(v[-1]) for k, v in energy.items() if v.size} if fem else {}
+    n = solver.num_units         # "particles" are the elements for FEM (docs/contract.md, Outputs)
+    mesh = not method_spec(case.method.name).is_sph
+    failed = solver.failed_fraction(state)
+    last = {k: float(v[-1]) for k, v in energy.items() if v.size} if mesh else {}
     return {
         "case": case.case.name,
-        "method": case.method.name.value,
+        "method": case.method.name,
         "status": status,
         "message": message,
         "dimension": model.dim,
@@ -475,7 +478,7 @@ def _summary(case, model, state, solver, energy, wall, dt, figures, references,
         "iso19906_crushing": references,
         "version": __version__,
         **({"hourglass_to_internal": last.get("hourglass_energy", 0.0)
-            / max(abs(last.get("internal", 0.0)), 1e-30)} if fem else {}),
+            / max(abs(last.get("internal", 0.0)), 1e-30)} if mesh else {}),
     }
 
 

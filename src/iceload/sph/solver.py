@@ -26,6 +26,30 @@ class SPHSolver(PointKinematics):
         self.work_contact = 0.0
         self.viscous_dissipation = 0.0
 
+    # ---------------------------------------------------------- what the runner reads
+    # (the protocol every solver has: FEMSolver answers the same questions for its mesh)
+    energy_columns = ()              # extra energy.csv columns
+
+    @property
+    def num_units(self) -> int:
+        """What the summary's "particles" and the particle-steps count."""
+        return self.model.num_particles
+
+    def energy_terms(self, state):
+        """None: the runner's energy account sums the per-particle works of the state."""
+        return None
+
+    def failed_fraction(self, state) -> float:
+        return float(state.failed.mean())
+
+    def summary(self, state) -> dict:
+        """The method's own summary fields (none for SPH)."""
+        return {}
+
+    def vtk_cells(self, state):
+        """None: the frames are the particles as VTK vertices."""
+        return None
+
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
         """The formulation's CFL step, limited by the structure's own explicit limit."""
         return min(self.formulation.stable_dt(state, cfl, vmax), self.structure.stable_dt())

@@ -148,6 +148,10 @@ class Wall2D:
         self.sdf = None
         self.mesh = None
 
+    def waterline_outline(self, z: float = 0.0):
+        """None: a plane-strain wall has no waterline section (full width from the start)."""
+        return None
+
     def stable_dt(self):
         return np.inf
 

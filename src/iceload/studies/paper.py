@@ -29,8 +29,10 @@ import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..config.methods import METHOD_NAMES
+from ..config.methods import SPH_METHODS as REGISTERED_SPH
+
 SHAPES = ("smooth", "pyramids", "ring")
-METHODS = ("symmetric", "total_lagrangian", "mls", "fem")
 
 # Table 3 of the study (Filatov 2022): maximum total support reaction, N
 STUDY_TABLE3 = {
@@ -42,8 +44,9 @@ STUDY_TABLE3 = {
     ("ring", "mls"): 1.032e6, ("ring", "fem"): 5.792e6,
 }
 
-
-SPH_METHODS = ("symmetric", "total_lagrangian", "mls")
+# the study's methods: the registered ones that Table 3 has (registry order)
+METHODS = tuple(m for m in METHOD_NAMES if ("smooth", m) in STUDY_TABLE3)
+SPH_METHODS = tuple(m for m in METHODS if m in REGISTERED_SPH)
 ADDONS = ("pyramids", "ring")
 STUDY_GROUP = "study-setting"          # the runs with the study's failed-particle setting
 STUDY_SETTING = {"method.failed_particles": "zero_stress"}

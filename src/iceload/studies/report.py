@@ -7,12 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config.methods import LABELS
 from .paper import (ADDONS, METHODS, SENSITIVITY, SHAPES, STUDY_DIRECTION, STUDY_GROUP,
                     STUDY_TABLE3, addon_shares, direction, main_cells, peak, smooth_shares,
                     study_cells, sustained)
 
-LABEL = {"symmetric": "symmetric", "total_lagrangian": "total Lagrangian", "mls": "MLS",
-         "fem": "FEM"}
+LABEL = LABELS          # from the method registry
 # the add-ons' share of the smooth column's load in the ice basin tests the study cites: the
 # load cut 3-4 times (Kryzhevich 2019 as quoted by the study: 4-8 times)
 BASIN_SHARE = (0.25, 0.33)

@@ -12,10 +12,12 @@ import numpy as np
 from .beams import ice_cantilever, oscillating_plate, three_point_bending
 from .common import Check
 from .impact import bar_checks
+from ..config.methods import VERIFIED_METHODS
 from .indentation import indentation_checks
 from .patch import conservation_checks, patch_checks
 
-METHODS = ("symmetric", "total_lagrangian", "mls")
+# the SPH formulations the suite checks (registry entries with verified = True)
+METHODS = VERIFIED_METHODS
 
 # (name, quick parameters, full parameters)
 CASES = [

@@ -1,4 +1,5 @@
-"""SPH formulations: each module lists its passes, the fields it needs and its stable dt.
+"""SPH formulations: each module lists its passes, the fields it needs and its stable dt;
+each is registered in the method registry (config/methods.py), which names its class.
 
 The protocol (see symmetric.py, the reference implementation):
 
@@ -12,32 +13,17 @@ The protocol (see symmetric.py, the reference implementation):
   dissipation of viscosity and stabilisation), and accumulate ``state.stress_work`` and
   ``state.plastic_work`` (J).
 """
-from importlib import import_module
-
-FORMULATIONS = {
-    "symmetric": "iceload.sph.formulations.symmetric:SymmetricRenormalized",
-    "total_lagrangian": "iceload.sph.formulations.total_lagrangian:TotalLagrangian",
-    "mls": "iceload.sph.formulations.mls:MLSFormulation",
-}
+from ...config.methods import method_spec
 
 
 def formulation_class(name):
-    key = getattr(name, "value", name)
-    module, cls = FORMULATIONS[key].split(":")
-    return getattr(import_module(module), cls)
+    spec = method_spec(name)
+    if not spec.is_sph:
+        raise KeyError(f"{spec.name!r} is not an SPH formulation")
+    return spec.load()
 
 
 def make_formulation(name, model, method=None):
     """The formulation ``name`` for ``model``; ``method`` (the case's MethodSection) supplies
-    the formulation's own keys (method.mls_ql, method.stabilization,
-    method.crushed_stabilization)."""
-    key = getattr(name, "value", name)
-    options = {}
-    if method is not None:
-        if key == "mls":
-            options = {"ql": method.mls_ql, "stabilization": method.stabilization}
-        elif key == "total_lagrangian":
-            options = {"stabilization": method.stabilization}
-        elif key == "symmetric":
-            options = {"stabilization": method.crushed_stabilization}
-    return formulation_class(key)(model, **options)
+    the formulation's own keys (its registry entry's ``options``)."""
+    return formulation_class(name)(model, **method_spec(name).options_from(method))
