@@ -207,3 +207,24 @@ def test_artificial_stress_exponent_must_be_an_integer():
     assert "artificial_stress_exponent" in str(info.value)
     assert iceload.load_case("demo", {"method.artificial_stress_exponent": 4.0}) \
         .method.artificial_stress_exponent == 4
+
+
+def test_each_method_has_its_own_options_table_and_the_flat_keys_still_work(tmp_path):
+    from iceload.config import case_to_toml, load_case
+    c = load_case("demo", {"method.mls.ql": 0.02, "method.fem.hourglass": 0.05})
+    assert c.method.mls.ql == 0.02 and c.method.fem.hourglass == 0.05
+    assert c.method.mls.stabilization == 0.1 == c.method.total_lagrangian.stabilization
+    # the flat keys of earlier versions go to their tables (stabilization to TL's and MLS's)
+    old = load_case("demo", {"method.mls_ql": 0.02, "method.stabilization": 0.3,
+                             "method.crushed_stabilization": 0.2})
+    assert old.method.mls.ql == 0.02 and old.method.symmetric.crushed_stabilization == 0.2
+    assert old.method.mls.stabilization == 0.3 == old.method.total_lagrangian.stabilization
+    # a case file written with the flat keys resolves to the same case
+    f = tmp_path / "old.toml"
+    f.write_text('[case]\nname = "old"\n[method]\nname = "mls"\nmls_ql = 0.02\n')
+    assert load_case(str(f)).method.mls.ql == 0.02
+    assert "[method.mls]" in case_to_toml(load_case(str(f)))
+    # an override wins over the file's flat key; both ways at once must agree
+    assert load_case(str(f), {"method.mls.ql": 0.05}).method.mls.ql == 0.05
+    with pytest.raises(CaseError, match="method.mls.ql only"):
+        load_case("demo", {"method.mls_ql": 0.02, "method.mls.ql": 0.03})

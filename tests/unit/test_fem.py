@@ -142,10 +142,10 @@ def test_mesh_shares_corner_nodes_and_lumps_the_mass():
 
 def test_fem_case_keys_and_validation():
     case = load_case("demo", {"method.name": "fem"})
-    assert case.method.hourglass == 0.1
-    assert case.method.erosion_mass.value == "keep"
+    assert case.method.fem.hourglass == 0.1
+    assert case.method.fem.erosion_mass.value == "keep"
     assert load_case("demo", {"method.name": "fem", "method.erosion_mass": "remove"}) \
-        .method.erosion_mass.value == "remove"
+        .method.fem.erosion_mass.value == "remove"
     with pytest.raises(CaseError):
         load_case("demo", {"method.name": "fem", "case.dimension": 2})
     with pytest.raises(CaseError):

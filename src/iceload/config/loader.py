@@ -92,8 +92,28 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 def apply_overrides(data: dict[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
     """Return a copy of the nested case dict with dotted-key overrides set."""
+    from .schema import FLAT_METHOD_KEYS, move_flat_method_keys
     data = copy.deepcopy(data)
+    if isinstance(data.get("method"), dict):
+        try:            # the file's old flat keys into their tables first, so overrides win
+            data["method"] = move_flat_method_keys(data["method"])
+        except ValueError as exc:
+            raise CaseError(str(exc)) from None
+    expanded = {}
     for dotted, value in overrides.items():
+        parts = dotted.split(".")
+        if len(parts) == 2 and parts[0] == "method" and parts[1] in FLAT_METHOD_KEYS:
+            # an old flat key overrides its method table(s), whatever the case file holds
+            targets = [f"method.{table}.{name}" for table, name in FLAT_METHOD_KEYS[parts[1]]]
+        else:
+            targets = [dotted]
+        for key in targets:
+            if key in expanded and expanded[key] != value:
+                raise CaseError(f"{dotted} = {value!r} and {key} = {expanded[key]!r} disagree: "
+                                f"give {key} only" + (f" ({dotted} is its old name)"
+                                                      if key != dotted else ""))
+            expanded[key] = value
+    for dotted, value in expanded.items():
         parts = dotted.split(".")
         node = data
         for part in parts[:-1]:

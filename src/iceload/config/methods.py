@@ -26,7 +26,7 @@ class MethodSpec:
     label: str                     # how tables and plots name it
     family: str                    # SPH or MESH
     implementation: str            # "module:Class" of the formulation (SPH) or solver (mesh)
-    options: tuple = ()            # ((constructor keyword, method.<key>), ...)
+    options: tuple = ()            # ((constructor keyword, "<table>.<key>" under [method]), ...)
     dimensions: tuple = (2, 3)     # case.dimension values it supports
     water: bool = True             # environment.water supported
     cfl_max: float = 0.8           # largest time.cfl it accepts
@@ -48,24 +48,32 @@ class MethodSpec:
         """The constructor keywords from the case's [method] section."""
         if method_section is None:
             return {}
-        return {kw: getattr(method_section, key) for kw, key in self.options}
+        out = {}
+        for kw, path in self.options:
+            v = method_section
+            for part in path.split("."):
+                v = getattr(v, part)
+            out[kw] = v
+        return out
 
 
 _ENTRIES = (
     MethodSpec("symmetric", "symmetric", SPH,
                "iceload.sph.formulations.symmetric:SymmetricRenormalized",
-               options=(("stabilization", "crushed_stabilization"),), rate_per_thread=0.9e6,
+               options=(("stabilization", "symmetric.crushed_stabilization"),),
+               rate_per_thread=0.9e6,
                summary="symmetric renormalized SPH (updated Lagrangian, LS-DYNA FORM 3)"),
     MethodSpec("total_lagrangian", "total Lagrangian", SPH,
                "iceload.sph.formulations.total_lagrangian:TotalLagrangian",
-               options=(("stabilization", "stabilization"),), rate_per_thread=0.6e6,
+               options=(("stabilization", "total_lagrangian.stabilization"),),
+               rate_per_thread=0.6e6,
                summary="total Lagrangian renormalized SPH (LS-DYNA FORM 8)"),
     MethodSpec("mls", "MLS", SPH, "iceload.sph.formulations.mls:MLSFormulation",
-               options=(("ql", "mls_ql"), ("stabilization", "stabilization")),
+               options=(("ql", "mls.ql"), ("stabilization", "mls.stabilization")),
                rate_per_thread=0.57e6, summary="MLS-based SPH (LS-DYNA FORM 12)"),
     MethodSpec("fem", "FEM", MESH, "iceload.fem.solver:FEMSolver",
-               options=(("hourglass", "hourglass"), ("erosion_mass", "erosion_mass"),
-                        ("erosion_min_length", "erosion_min_length")),
+               options=(("hourglass", "fem.hourglass"), ("erosion_mass", "fem.erosion_mass"),
+                        ("erosion_min_length", "fem.erosion_min_length")),
                dimensions=(3,), water=False, cfl_max=0.7, verified=False, rate_per_thread=0.8e6,
                summary="8-node hexahedra with one-point integration, hourglass control and "
                        "erosion"),

@@ -106,6 +106,76 @@ class TimeSection(_Section):
                                            "(independent of output_interval)")
 
 
+class SymmetricOptions(_Section):
+    """[method.symmetric]: the symmetric renormalized formulation's own keys."""
+    crushed_stabilization: float = Field(
+        0.1, ge=0.0, le=10.0,
+        description="crushed mode: coefficient of the zero-energy-mode control on the pairs "
+                    "that touch crushed ice (the MLS formulation's rate form, whose "
+                    "stabilization is 0.1 too); 0 = off")
+
+
+class TotalLagrangianOptions(_Section):
+    """[method.total_lagrangian]."""
+    stabilization: float = Field(0.1, ge=0.0, le=10.0,
+                                 description="zero-energy-mode (hourglass) control coefficient")
+
+
+class MLSOptions(_Section):
+    """[method.mls]."""
+    ql: float = Field(0.01, ge=0.0, le=1.0,
+                      description="moment-matrix regularisation (LS-DYNA QL)")
+    stabilization: float = Field(0.1, ge=0.0, le=10.0,
+                                 description="incremental zero-energy-mode stabilisation")
+
+
+class FEMOptions(_Section):
+    """[method.fem]."""
+    hourglass: float = Field(0.1, ge=0.0, le=1.0,
+                             description="Flanagan-Belytschko viscous hourglass coefficient "
+                                         "(LS-DYNA QM)")
+    erosion_mass: ErosionMass = ErosionMass.KEEP
+    erosion_min_length: float = Field(
+        0.2, gt=0.0, lt=1.0,
+        description="with the crushed model: an element is eroded only when it is too "
+                    "distorted to go on (inverted, volume ratio outside 0.1-10, or its length "
+                    "below this fraction of the spacing, which would cut the time step)")
+
+
+# the flat [method] keys of earlier versions -> the method table(s) that now hold them
+FLAT_METHOD_KEYS = {
+    "mls_ql": (("mls", "ql"),),
+    "stabilization": (("total_lagrangian", "stabilization"), ("mls", "stabilization")),
+    "crushed_stabilization": (("symmetric", "crushed_stabilization"),),
+    "hourglass": (("fem", "hourglass"),),
+    "erosion_mass": (("fem", "erosion_mass"),),
+    "erosion_min_length": (("fem", "erosion_min_length"),),
+}
+
+
+def move_flat_method_keys(data):
+    """Accept the flat keys of earlier versions (method.mls_ql = ...) by moving them into
+    their method's table; the same key given both ways must agree."""
+    if not isinstance(data, dict) or not any(k in data for k in FLAT_METHOD_KEYS):
+        return data
+    data = dict(data)
+    for key, targets in FLAT_METHOD_KEYS.items():
+        if key not in data:
+            continue
+        value = data.pop(key)
+        for table, name in targets:
+            section = data.get(table)
+            section = dict(section) if isinstance(section, dict) else \
+                (section.model_dump() if isinstance(section, BaseModel) else {})
+            if name in section and section[name] != value:
+                raise ValueError(f"method.{key} = {value!r} and method.{table}.{name} = "
+                                 f"{section[name]!r} disagree: give method.{table}.{name} "
+                                 f"only (method.{key} is its old name)")
+            section[name] = value
+            data[table] = section
+    return data
+
+
 class MethodSection(_Section):
     @field_validator("name")
     @classmethod
@@ -113,6 +183,11 @@ class MethodSection(_Section):
         if v not in registered():
             raise ValueError(f"unknown method {v!r}: one of {', '.join(registered())}")
         return v
+
+    @model_validator(mode="before")
+    @classmethod
+    def _flat_keys(cls, data):
+        return move_flat_method_keys(data)
 
     name: str = Field("symmetric", description="the method: " + ", ".join(METHOD_NAMES)
                       + " (or one added with iceload.config.methods.register)")
@@ -130,26 +205,11 @@ class MethodSection(_Section):
         4, ge=1, le=31, description="Gray et al. n of (W/W(dp))^n; an integer, applied by "
         "multiplications in the vectorised pair loop")
     neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
-    mls_ql: float = Field(0.01, ge=0.0, le=1.0,
-                          description="MLS moment-matrix regularisation (LS-DYNA QL)")
-    stabilization: float = Field(0.1, ge=0.0, le=10.0,
-                                 description="zero-energy-mode control coefficient (TL hourglass "
-                                             "and MLS incremental stabilisation)")
-    crushed_stabilization: float = Field(
-        0.1, ge=0.0, le=10.0,
-        description="symmetric formulation, crushed mode: coefficient of the zero-energy-mode "
-                    "control on the pairs that touch crushed ice (the MLS formulation's rate "
-                    "form, whose method.stabilization is 0.1 too); 0 = off")
-    # FEM (method.name = "fem") ---------------------------------------------------
-    hourglass: float = Field(0.1, ge=0.0, le=1.0,
-                             description="FEM Flanagan-Belytschko viscous hourglass coefficient "
-                                         "(LS-DYNA QM)")
-    erosion_mass: ErosionMass = ErosionMass.KEEP
-    erosion_min_length: float = Field(
-        0.2, gt=0.0, lt=1.0,
-        description="FEM with the crushed model: an element is eroded only when it is too "
-                    "distorted to go on (inverted, volume ratio outside 0.1-10, or its length "
-                    "below this fraction of the spacing, which would cut the time step)")
+    # each method's own options table ([method.symmetric], [method.mls], ...)
+    symmetric: SymmetricOptions = SymmetricOptions()
+    total_lagrangian: TotalLagrangianOptions = TotalLagrangianOptions()
+    mls: MLSOptions = MLSOptions()
+    fem: FEMOptions = FEMOptions()
 
 
 class MaterialSection(_Section):

@@ -14,12 +14,12 @@ dissipation in ``viscous_dissipation``; erosion keeps the eroded elements' stres
 internal energy (it is what left with them, ``eroded_energy``) and, with erosion_mass =
 "remove", books the kinetic energy of the removed mass (``eroded_kinetic``).
 
-Case keys: ``method.hourglass`` (Flanagan-Belytschko viscous coefficient, LS-DYNA QM, 0.1),
-``method.erosion_mass`` (keep | remove), ``method.viscosity_beta`` / ``viscosity_alpha`` as the
+Case keys: ``method.fem.hourglass`` (Flanagan-Belytschko viscous coefficient, LS-DYNA QM, 0.1),
+``method.fem.erosion_mass`` (keep | remove), ``method.viscosity_beta`` / ``viscosity_alpha`` as the
 bulk viscosity Q1 / Q2 (1.5 / 0.06, LS-DYNA's defaults). ``method.failed_particles`` =
 "crushed" (the default): a failed element goes on as crushed ice (constitutive/crushed.py)
 and is eroded only when too distorted to go on (inverted, volume ratio outside 0.1-10, or
-its length below ``method.erosion_min_length`` x spacing); any other mode: a failed element
+its length below ``method.fem.erosion_min_length`` x spacing); any other mode: a failed element
 is eroded at once (the study's FEM with erosion). ``failed_contact`` is an SPH key: a node
 left without a live element always leaves the contact.
 """
@@ -216,8 +216,9 @@ class FEMSolver(PointKinematics):
 def make_fem_solver(case, centres=None, boundary=None, velocity=None):
     """(model, state, control, structure, solver, dt) ready to step (initialised at dt)."""
     model, state, control, structure, mesh = build_fem(case, centres, boundary, velocity)
-    solver = FEMSolver(model, mesh, structure, case.method.hourglass, case.method.erosion_mass,
-                       case.method.erosion_min_length)
+    opts = case.method.fem
+    solver = FEMSolver(model, mesh, structure, opts.hourglass, opts.erosion_mass,
+                       opts.erosion_min_length)
     dt = solver.stable_dt(state, case.time.cfl, float(np.abs(state.velocity).max()) + 1e-3)
     solver.initialize(state, control, dt)
     return model, state, control, structure, solver, dt

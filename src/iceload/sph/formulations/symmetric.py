@@ -5,7 +5,7 @@ Passes in order, every step, on the current configuration with the shared Verlet
 2. deformation_stress: renormalization C_i, velocity gradient L_i, density, stress update
    (Jaumann, J2 return, failure) - sph.loops.deformation_stress_pass;
 3. (crushed mode, once a particle has failed) stabilisation of the crushed ice: the MLS
-   formulation's rate-form zero-energy-mode control (``method.crushed_stabilization``) on
+   formulation's rate-form zero-energy-mode control (``method.symmetric.crushed_stabilization``) on
    the pairs that touch a failed particle - sph.loops.stabilization_pass. Crushed ice flows
    and the plain formulation let its odd-even mode grow (a crushed plane-strain strip on a
    wall lost 20-60 % of its plateau within 0.2 s, dilating; with it the plateau holds);
