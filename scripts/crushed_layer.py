@@ -4,7 +4,12 @@ Reads the particle frames (`vtk/particles_*.vtu`) of one run folder and prints, 
 the failed (crushed) particles, the share of them inside the sheet's plane (|z| within half
 the thickness plus one spacing of the sheet's mid-plane in the first frame), their
 out-of-plane speed |v_z| (median, 95th and 99th percentile, largest), the particles touching
-the structure and the share of those that are crushed and that lie in the sheet's plane.
+the structure and the share of those that are crushed and that lie in the sheet's plane;
+and, for a column (``structure.shape = "cylinder"``, its axis at x = y = 0), the thickness
+of the crushed layer in front of it: the mean distance from the column's surface of the five
+nearest intact particles of the sheet's plane within half a radius of the drift axis
+(``intact front``, m and in particle spacings). A layer whose thickness scales with the
+spacing is a numerical length, not a physical one (docs/crushing.md).
 
 The summary's `max_out_of_plane_speed` is the largest |v_z| of any ice particle after the
 start-up window; in the study's cases (no water) it is reached by loose rubble falling
@@ -25,7 +30,7 @@ import meshio
 import numpy as np
 
 
-def frame_stats(path: str, mid: float, half_band: float) -> dict:
+def frame_stats(path: str, mid: float, half_band: float, radius: float | None = None) -> dict:
     m = meshio.read(path)
     z = m.points[:, 2] - mid
     vz = np.abs(m.point_data["velocity"][:, 2])
@@ -40,6 +45,14 @@ def frame_stats(path: str, mid: float, half_band: float) -> dict:
                else float("nan"))
     q = np.percentile(vz[failed], [50, 95, 99, 100]) if failed.any() else [float("nan")] * 4
     row.update(vz_p50=q[0], vz_p95=q[1], vz_p99=q[2], vz_max=q[3])
+    front = float("nan")
+    if radius:
+        p = m.points
+        ahead = ~failed & in_plane & (np.abs(p[:, 1]) < 0.5 * radius)
+        gap = np.sort(np.hypot(p[ahead, 0], p[ahead, 1]) - radius)
+        if len(gap):
+            front = float(gap[:5].mean())
+    row["intact_front"] = front
     return row
 
 
@@ -55,7 +68,11 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 2
     with open(case_file, "rb") as fh:
-        ice = tomllib.load(fh)["ice"]
+        case = tomllib.load(fh)
+    ice = case["ice"]
+    st = case.get("structure", {})
+    radius = 0.5 * st["diameter"] if st.get("shape") == "cylinder" and case.get(
+        "case", {}).get("dimension", 3) == 3 else None
     half_band = 0.5 * ice["thickness"] + ice["spacing"]
     mid = float(np.median(meshio.read(frames[0]).points[:, 2]))
     picked = frames[args.every - 1::args.every] if args.every > 1 else frames
@@ -63,12 +80,14 @@ def main(argv=None) -> int:
         picked.append(frames[-1])
     print(f"{args.run_dir}: in plane = |z - {mid:.3f}| <= {half_band:g} m")
     print(f"{'frame':22s} {'failed':>6s} {'in plane':>8s} {'|vz| p50':>8s} {'p95':>6s} "
-          f"{'p99':>6s} {'max':>6s} {'touching':>8s} {'crushed':>7s} {'in plane':>8s}")
+          f"{'p99':>6s} {'max':>6s} {'touching':>8s} {'crushed':>7s} {'in plane':>8s} "
+          f"{'intact front':>12s} {'/ spacing':>9s}")
     for f in picked:
-        r = frame_stats(f, mid, half_band)
+        r = frame_stats(f, mid, half_band, radius)
         print(f"{r['frame']:22s} {r['failed']:6d} {r['failed_in_plane']:8.1%} {r['vz_p50']:8.2f} "
               f"{r['vz_p95']:6.2f} {r['vz_p99']:6.2f} {r['vz_max']:6.2f} {r['touching']:8d} "
-              f"{r['touching_crushed']:7.1%} {r['touching_in_plane']:8.1%}")
+              f"{r['touching_crushed']:7.1%} {r['touching_in_plane']:8.1%} "
+              f"{r['intact_front']:10.3f} m {r['intact_front'] / ice['spacing']:9.1f}")
     return 0
 
 
