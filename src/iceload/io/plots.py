@@ -50,7 +50,12 @@ def plot_loads(loads: dict, path: Path, title: str, references: dict | None = No
     win = figures.get("steady_window")
     if win and figures.get("mean_horizontal_force"):
         m = figures["mean_horizontal_force"] / 1e6
-        ax.plot(win, [m, m], "r--", lw=1.5, label=f"steady mean {m:.2f} MN")
+        err = (figures.get("mean_horizontal_force_stderr") or 0.0) / 1e6
+        ax.plot(win, [m, m], "r--", lw=1.5,
+                label=f"steady mean {m:.2f} MN" + (f" +- {err:.2f} (std. error)" if err else ""))
+        if err:
+            ax.fill_between(win, [m - 2 * err] * 2, [m + 2 * err] * 2, color="r", alpha=0.1,
+                            lw=0, zorder=0)
     if references:
         vals = sorted(references.values())
         lo, hi = vals[0] / 1e6, vals[-1] / 1e6
