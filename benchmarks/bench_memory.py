@@ -8,7 +8,7 @@ Each size runs in a fresh subprocess (this script with --child), so that its pea
   fixed cost, not per particle);
 - the peak RSS after building the case and stepping it --steps steps (this includes the
   transient peaks of the build: lattice, signed-distance grid, neighbour list, FEM mesh);
-- the bytes of the distinct numpy arrays the run holds (state, state.extra, model, solver,
+- the bytes of the distinct numpy arrays the run holds (state, state.own, model, solver,
   neighbour list, formulation and FEM buffers; the structure's grid apart).
 Columns: (peak - after imports) / N, (peak - after warm-up) / N (the per-particle figure the
 target applies to) and arrays / N, in bytes per particle (per element for fem); grid: the

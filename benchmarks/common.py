@@ -246,7 +246,7 @@ def array_bytes(*objects, exclude=(), depth: int = 4) -> int:
 
 def memory_per_point(bench: Bench) -> tuple[float, float]:
     """(bytes of the run's arrays per particle/element, bytes of the structure's arrays):
-    state (with state.extra), model, solver (neighbour list, formulation, FEM mesh and
+    state (with state.own), model, solver (neighbour list, formulation, FEM mesh and
     element scratch), the structure's signed-distance grid and panels apart."""
     total = array_bytes(bench.state, bench.model, bench.solver, exclude=(bench.structure,))
     return total / bench.num_points, float(array_bytes(bench.structure))

@@ -96,11 +96,11 @@ def test_crushed_elements_stay_in_the_assembly():
     balance closes with the crushed layer's work booked."""
     r = fem_bar(overrides={"ice.failure.max_shear_stress": 1.0e6 / np.sqrt(3.0)})
     s, st = r["solver"], r["state"]
-    failed = st.extra["fem_failed"].astype(bool)
+    failed = st.own.failed.astype(bool)
     assert failed.sum() >= 16
-    assert s.eroded_elements == 0 and not st.extra["fem_eroded"].any()
+    assert s.eroded_elements == 0 and not st.own.eroded.any()
     assert not st.failed.any()                   # no node lost all its elements
-    assert st.extra["fem_crushed_work"][failed].sum() > 0.0
+    assert st.own.crushed_work[failed].sum() > 0.0
     assert np.abs(r["balance"]).max() < 0.01
 
 
@@ -120,11 +120,11 @@ def test_erosion_books_mass_and_energy(mode):
     r = fem_bar(overrides={"ice.failure.max_shear_stress": 1.0e6 / np.sqrt(3.0),
                            "method.erosion_mass": mode, "method.failed_particles": "zero_stress"})
     s, st, model = r["solver"], r["state"], r["model"]
-    failed = st.extra["fem_failed"].astype(bool)
+    failed = st.own.failed.astype(bool)
     m_e = RHO * 0.025 ** 3
     assert s.eroded_elements == failed.sum() >= 16
     assert s.eroded_mass_element == pytest.approx(failed.sum() * m_e, rel=1e-12)
-    assert s.eroded_energy == pytest.approx(st.extra["fem_stress_work"][failed].sum())
+    assert s.eroded_energy == pytest.approx(st.own.stress_work[failed].sum())
     assert s.eroded_energy > 0.0
     dead = st.failed.astype(bool)
     assert dead.sum() >= 25                     # the free front face's 5 x 5 nodes

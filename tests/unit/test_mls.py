@@ -94,9 +94,9 @@ def test_patch_test_linear_velocity(dim, kernel):
     assert np.abs(state.velocity_gradient - A).max() < 1e-10 * np.abs(A).max()
     np.testing.assert_allclose(state.density, rho0 * np.exp(-np.trace(A) * dt), rtol=1e-13)
     # every neighbourhood of the solid block is well posed: no QL regularisation at all
-    assert np.all(state.extra["mls_status"] == EXACT)
+    assert np.all(state.own.status == EXACT)
     # the MLS correction is at work at the surface: the centroid term S^-1 ybar is not zero
-    minv = state.extra["mls_minv"]
+    minv = state.own.minv
     assert np.abs(minv[:, 1:, 0]).max() > 1.0
     if dim == 2:
         assert np.all(minv[:, 3, :] == 0.0) and np.all(minv[:, :, 3] == 0.0)
@@ -151,7 +151,7 @@ def test_shape_functions_reproduce_linear_fields_with_numpy():
     form.internal_acceleration(state, solver.nlist, 0.0)
     x = state.position
     vol = model.mass / state.density
-    minv = state.extra["mls_minv"]
+    minv = state.own.minv
     for i in (int(np.argmin(x.sum(axis=1))), int(np.argmin(np.abs(x - x.mean(0)).sum(axis=1)))):
         js, g = reference_gradients(model, x, vol, solver.nlist, i)
         y = x[js] - x[i]
@@ -279,7 +279,7 @@ def test_momenta_conserved_over_steps(dim, mode):
     scale_p = (m * np.abs(state.velocity)).sum()
     scale_l = (m * np.linalg.norm(state.position, axis=1)[:, None] * np.abs(state.velocity)).sum()
     assert np.abs(p - p0).max() < 1e-12 * scale_p
-    status = state.extra["mls_status"][state.failed == 0]
+    status = state.own.status[state.failed == 0]
     if mode == "zero_stress":
         assert np.all(status == EXACT)
         assert np.abs(l - l0).max() < 1e-12 * scale_l
@@ -371,7 +371,7 @@ def test_degenerate_neighbourhoods_give_no_nan(ql):
     dt = form.stable_dt(state, 0.3, 10.0)
     solver.initialize(state, control, dt)
     form.internal_acceleration(state, solver.nlist, dt)
-    status = state.extra["mls_status"]
+    status = state.own.status
     assert status[-1] == CONSTANT
     assert np.all(status[:10] == (REGULARISED if ql > 0.0 else CONSTANT))
     Lxx = state.velocity_gradient[:8, 0, 0]
@@ -382,7 +382,7 @@ def test_degenerate_neighbourhoods_give_no_nan(ql):
         assert np.all(state.velocity_gradient[:10] == 0.0)
     for _ in range(50):
         solver.step(state, control, dt)
-    for arr in (state.stress, state.acceleration, state.extra["mls_minv"], state.density,
+    for arr in (state.stress, state.acceleration, state.own.minv, state.density,
                 state.visc_power):
         assert np.all(np.isfinite(arr))
     p = (model.mass[:, None] * state.velocity).sum(0)
@@ -399,7 +399,7 @@ def test_degenerate_2d_pair():
     solver.initialize(state, control, dt)
     for _ in range(20):
         solver.step(state, control, dt)
-    assert np.all(state.extra["mls_status"] == REGULARISED)
+    assert np.all(state.own.status == REGULARISED)
     assert np.all(np.isfinite(state.stress)) and np.all(np.isfinite(state.acceleration))
     f = model.mass[:, None] * state.acceleration
     assert np.abs(f.sum(0)).max() <= 1e-12 * np.abs(f).sum()
@@ -412,7 +412,7 @@ def test_protocol_and_memory():
     assert form.name == "mls" and "force" in form.passes
     assert form.stable_dt(state, 0.3, 2.0) == sym.stable_dt(state, 0.3, 2.0)
     assert form.ql == 0.01 and form.stabilization == 0.1
-    per_particle = sum(a.nbytes for a in state.extra.values()) / model.num_particles
+    per_particle = sum(a.nbytes for a in vars(state.own).values()) / model.num_particles
     assert per_particle <= 256
     removed = make_block(3, extra={"method.failed_particles": "remove"})
     state2, form2 = removed[1], removed[3]

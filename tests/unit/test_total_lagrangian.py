@@ -104,7 +104,7 @@ def test_patch_test_linear_map_on_irregular_reference(dim):
     state.position[:] = X @ A.T + b
     state.velocity[:] = state.position @ G.T + c
     form.internal_acceleration(state, None, 0.0)
-    F = state.extra["deformation_gradient"]
+    F = state.own.deformation_gradient
     assert np.abs(F - A).max() < 1e-12 * np.abs(A).max()
     assert np.abs(state.velocity_gradient - G).max() < 1e-12 * np.abs(G).max()
     np.testing.assert_allclose(state.density, model.density0 / np.linalg.det(A), rtol=1e-12)
@@ -120,7 +120,7 @@ def test_patch_test_linear_map_on_irregular_reference(dim):
 def test_initial_deformation_gradient_is_identity():
     model, state, control, structure, form, rng = make(3, perturb=0.25, seed=7)
     form.internal_acceleration(state, None, 0.0)
-    assert np.abs(state.extra["deformation_gradient"] - np.eye(3)).max() == 0.0
+    assert np.abs(state.own.deformation_gradient - np.eye(3)).max() == 0.0
     assert np.abs(state.acceleration).max() == 0.0
 
 
@@ -137,9 +137,9 @@ def test_kinematics_match_numpy_reference_for_nonlinear_field(dim):
     state.velocity[:] = v
     F_ref, Fd_ref = reference_kinematics(model, x, v)
     form.internal_acceleration(state, None, 0.0)
-    F = state.extra["deformation_gradient"]
+    F = state.own.deformation_gradient
     np.testing.assert_allclose(F, F_ref, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(state.extra["deformation_rate"], Fd_ref, rtol=0, atol=1e-11)
+    np.testing.assert_allclose(state.own.deformation_rate, Fd_ref, rtol=0, atol=1e-11)
     L_ref = Fd_ref @ np.linalg.inv(F_ref)
     np.testing.assert_allclose(state.velocity_gradient, L_ref, rtol=0, atol=1e-11)
     np.testing.assert_allclose(state.density, model.density0 / np.linalg.det(F_ref),
@@ -279,8 +279,8 @@ def test_energy_balance_with_hourglass_work(dim):
     for _ in range(600):
         solver.step(state, control, dt)
         bal.append(account(state)["balance_error"])
-    assert state.extra["hourglass_work"].sum() > 0.05 * account.kinetic0
-    assert solver.viscous_dissipation == pytest.approx(state.extra["hourglass_work"].sum(),
+    assert state.own.hourglass_work.sum() > 0.05 * account.kinetic0
+    assert solver.viscous_dissipation == pytest.approx(state.own.hourglass_work.sum(),
                                                        rel=1e-9)
     assert np.abs(bal).max() < 5e-3
 
@@ -320,7 +320,7 @@ def test_rigid_rotation_rotates_prestress(dim):
     assert np.abs(state.stress - expected).max() < 2e-3 * np.abs(sigma0).max()
     eig = np.linalg.eigvalsh(state.stress)
     assert np.abs(eig - np.linalg.eigvalsh(sigma0)).max() < 2e-3 * np.abs(sigma0).max()
-    assert np.abs(state.extra["deformation_gradient"] - rot_last).max() < 1e-12
+    assert np.abs(state.own.deformation_gradient - rot_last).max() < 1e-12
     np.testing.assert_allclose(state.density, model.density0, rtol=1e-12)
     assert not state.failed.any()
 
@@ -355,7 +355,7 @@ def test_removed_particle_leaves_the_sums_and_neighbours_stay_exact():
     state.stress[k] = 0.0
     form.internal_acceleration(state, None, 0.0)
     others = np.arange(model.num_particles) != k
-    F = state.extra["deformation_gradient"]
+    F = state.own.deformation_gradient
     assert np.abs(F[others] - A).max() < 1e-12
     assert np.all(state.acceleration[k] == 0.0)
     f = model.mass[:, None] * state.acceleration
@@ -380,7 +380,7 @@ def test_inverted_particle_is_cut_and_failed():
     near = np.linalg.norm(X - X[k], axis=1) < 1.5 * model.support
     state.position[near] = X[k] + 0.01 * (X[near] - X[k])
     form.internal_acceleration(state, None, 0.0)
-    cut = state.extra["tl_cut"]
+    cut = state.own.cut
     assert cut[k] and state.failed[k] and state.newly_failed[k]
     assert np.all(state.stress[cut == 1] == 0.0)
     assert form.skip_mask(state)[k]

@@ -10,11 +10,12 @@ structure). Then:
   flag (every node of a band element keeps the drift velocity, so the band elements move
   rigidly like the SPH band), node-to-surface contact with contact distance 0 (the nodes lie
   on the ice surface, where the SPH contact spheres end);
-- the State is over the nodes; the element arrays live in ``state.extra`` (keys ``fem_*``).
+- the State is over the nodes; the element arrays live in ``state.own`` (``ElementFields``).
 """
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,6 +26,24 @@ from ..model.model import State
 from .loops import volumes
 from .mesh import HexMesh, hex_mesh_from_centres, lumped_mass
 
+
+
+@dataclass
+class ElementFields:
+    """The FEM state of the elements (state.own): what the SPH particles carry per point, the
+    mesh carries per element."""
+    stress: np.ndarray          # (E, 3, 3) Cauchy
+    plastic_strain: np.ndarray  # (E,)
+    failed: np.ndarray          # (E,) uint8
+    eroded: np.ndarray          # (E,) uint8
+    crush: np.ndarray           # (E, 2) as State.crush
+    crushed_work: np.ndarray    # (E,) J
+    stress_work: np.ndarray     # (E,) J
+    plastic_work: np.ndarray    # (E,) J
+    volume0: np.ndarray         # (E,) reference volumes
+    density: np.ndarray         # (E,)
+    mass: np.ndarray            # (E,) element masses (cut when eroded mass is removed)
+    conn: np.ndarray            # (E, 8) node indices (VTK hexahedron order)
 
 def build_fem(case, centres=None, boundary=None, velocity=None):
     """Return (model, state, control, structure, mesh) for ``case``. Without ``centres`` the
@@ -71,20 +90,12 @@ def build_fem(case, centres=None, boundary=None, velocity=None):
         v0 /= cnt[:, None]
     state = State.initial(model, v0, sph=False)
     ne = mesh.num_elements
-    state.extra.update({
-        "fem_stress": np.zeros((ne, 3, 3)),
-        "fem_plastic_strain": np.zeros(ne),
-        "fem_failed": np.zeros(ne, dtype=np.uint8),
-        "fem_eroded": np.zeros(ne, dtype=np.uint8),
-        "fem_crush": np.zeros((ne, 2)),
-        "fem_crushed_work": np.zeros(ne),
-        "fem_stress_work": np.zeros(ne),
-        "fem_plastic_work": np.zeros(ne),
-        "fem_volume0": vol0,
-        "fem_density": np.full(ne, rho0),
-        "fem_mass": element_mass,
-        "fem_conn": mesh.conn,          # for the VTU writer (FEMSolver.vtk_cells)
-    })
+    state.own = ElementFields(
+        stress=np.zeros((ne, 3, 3)), plastic_strain=np.zeros(ne),
+        failed=np.zeros(ne, dtype=np.uint8), eroded=np.zeros(ne, dtype=np.uint8),
+        crush=np.zeros((ne, 2)), crushed_work=np.zeros(ne), stress_work=np.zeros(ne),
+        plastic_work=np.zeros(ne), volume0=vol0, density=np.full(ne, rho0),
+        mass=element_mass, conn=mesh.conn)
     return model, state, control, structure, mesh
 
 

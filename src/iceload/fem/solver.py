@@ -3,7 +3,7 @@
 The same interface as ``sph.solver.SPHSolver`` (initialize / step / stable_dt, work_external,
 work_contact, viscous_dissipation), so the runner, contact, structures and writers are shared.
 The nodes are the State's points (kinematics, contact, kick/drift with lumped mass); the
-elements' stress, plastic strain, failure flags and works are ``state.extra["fem_*"]``; the
+elements' stress, plastic strain, failure flags and works are ``state.own`` (fem.builder.ElementFields); the
 State's per-point stress / plastic strain / density are the nodal means of the live elements
 (for output), and ``state.failed`` marks nodes without a live element (out of the contact).
 
@@ -113,15 +113,15 @@ class FEMSolver(PointKinematics):
     def _internal(self, state, dt):
         m = self.model
         mesh = self.mesh
-        ex = state.extra
-        eroded = ex["fem_eroded"]
-        element_pass(state.position, state.velocity, mesh.conn, eroded, ex["fem_failed"],
-                     ex["fem_stress"], ex["fem_plastic_strain"], ex["fem_crush"],
-                     ex["fem_stress_work"], ex["fem_plastic_work"], ex["fem_crushed_work"],
-                     self.newly_failed, self.newly_eroded, ex["fem_volume0"], m.density0,
+        ex = state.own
+        eroded = ex.eroded
+        element_pass(state.position, state.velocity, mesh.conn, eroded, ex.failed,
+                     ex.stress, ex.plastic_strain, ex.crush,
+                     ex.stress_work, ex.plastic_work, ex.crushed_work,
+                     self.newly_failed, self.newly_eroded, ex.volume0, m.density0,
                      m.material_table, m.failed_mode, self.erosion_min_length, dt,
                      self.hourglass, m.viscosity_beta, m.viscosity_alpha, self._xe, self._ve,
-                     self.b, self.L, self.volume, ex["fem_density"], self.length, self.fe,
+                     self.b, self.L, self.volume, ex.density, self.length, self.fe,
                      self.hg_power, self.bulk_power)
         hg = dt * float(self.hg_power.sum())
         bulk = dt * float(self.bulk_power.sum())
@@ -132,16 +132,16 @@ class FEMSolver(PointKinematics):
         if k:
             new = self.newly_eroded.astype(bool)
             self.eroded_elements += k
-            self.eroded_mass_element += float(ex["fem_mass"][new].sum())
-            self.eroded_energy += float(ex["fem_stress_work"][new].sum())
+            self.eroded_mass_element += float(ex.mass[new].sum())
+            self.eroded_energy += float(ex.stress_work[new].sum())
             if self.remove_mass:
-                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded, ex["fem_mass"],
+                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded, ex.mass,
                                             state.velocity, m.mass, self._floor)
                 self.removed_mass += dm
                 self.eroded_kinetic += de
         node_pass(mesh.node_offsets, mesh.node_elements, mesh.node_corners, self.fe, eroded,
-                  ex["fem_failed"], m.mass, ex["fem_stress"], ex["fem_plastic_strain"],
-                  ex["fem_density"], state.acceleration, state.stress, state.plastic_strain,
+                  ex.failed, m.mass, ex.stress, ex.plastic_strain,
+                  ex.density, state.acceleration, state.stress, state.plastic_strain,
                   state.density, state.failed, self.node_crushed)
         ml = min_live(self.length)
         if np.isfinite(ml) and ml > 0.0:
@@ -162,10 +162,10 @@ class FEMSolver(PointKinematics):
 
     def energy_terms(self, state) -> dict:
         """What the runner's energy account reads instead of the SPH per-particle sums (J)."""
-        ex = state.extra
-        return {"internal": float(ex["fem_stress_work"].sum()),
-                "plastic_work": float(ex["fem_plastic_work"].sum()),
-                "crushed_work": float(ex["fem_crushed_work"].sum()),
+        ex = state.own
+        return {"internal": float(ex.stress_work.sum()),
+                "plastic_work": float(ex.plastic_work.sum()),
+                "crushed_work": float(ex.crushed_work.sum()),
                 "removed_kinetic": self.eroded_kinetic,
                 "extra": {"hourglass_energy": self.hourglass_energy,
                           "eroded_mass": self.eroded_mass_element,
@@ -176,17 +176,16 @@ class FEMSolver(PointKinematics):
     def vtk_cells(self, state):
         """FEM frames: the elements not eroded as VTK hexahedra (node order of fem.elements, the
         VTK order) and their own stress, von Mises, plastic strain and density."""
-        ex = state.extra
-        live = ex["fem_eroded"] == 0
-        stress = ex["fem_stress"][live]
+        ex = state.own
+        live = ex.eroded == 0
+        stress = ex.stress[live]
         data = {"stress": stress.reshape(-1, 9), "von_mises": von_mises_field(stress),
                 "pressure": -np.trace(stress, axis1=1, axis2=2) / 3.0,
-                "plastic_strain": ex["fem_plastic_strain"][live],
-                "crushed_strain": ex["fem_crush"][live, 0],
-                "failed": ex["fem_failed"][live].astype(np.int32)}
-        if "fem_density" in ex:
-            data["density"] = ex["fem_density"][live]
-        return [("hexahedron", ex["fem_conn"][live])], {k: [v] for k, v in data.items()}
+                "plastic_strain": ex.plastic_strain[live],
+                "crushed_strain": ex.crush[live, 0],
+                "failed": ex.failed[live].astype(np.int32)}
+        data["density"] = ex.density[live]
+        return [("hexahedron", ex.conn[live])], {k: [v] for k, v in data.items()}
 
     def crushed_points(self, state) -> np.ndarray:
         """Nodes all of whose live elements have failed (their contact force is the crushed
@@ -194,14 +193,14 @@ class FEMSolver(PointKinematics):
         return self.node_crushed
 
     def failed_fraction(self, state) -> float:
-        return float(state.extra["fem_failed"].mean())
+        return float(state.own.failed.mean())
 
     def summary(self, state) -> dict:
-        ex = state.extra
-        total_mass = max(float(ex["fem_mass"].sum()), 1e-300)
+        ex = state.own
+        total_mass = max(float(ex.mass.sum()), 1e-300)
         return {"elements": self.mesh.num_elements, "nodes": self.mesh.num_nodes,
                 "eroded_elements": self.eroded_elements,
-                "failed_elements": int(ex["fem_failed"].sum()),
+                "failed_elements": int(ex.failed.sum()),
                 "eroded_mass": self.eroded_mass_element,
                 "eroded_mass_fraction": self.eroded_mass_element / total_mass,
                 "removed_mass": self.removed_mass,

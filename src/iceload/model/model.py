@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -110,7 +110,9 @@ class State:
     newly_failed: np.ndarray     # (N,) uint8 scratch
     visc_power: np.ndarray       # (N,) W
     art_stress: np.ndarray       # (N, 3, 3) Gray artificial stress R_i (zeros if off)
-    extra: dict = field(default_factory=dict)   # formulation-owned arrays (allocate())
+    # the method's own per-point fields, a dataclass the method allocates (TL's TLFields,
+    # MLS's MLSFields, FEM's ElementFields); None for the symmetric formulation
+    own: object = None
 
     @classmethod
     def initial(cls, model: Model, velocity: np.ndarray, sph: bool = True) -> "State":

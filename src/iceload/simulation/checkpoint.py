@@ -5,7 +5,7 @@ neighbour and support lists, structure, load history, local-pressure record, ene
 rather than listed by hand, so that a field added to any of them is saved without anyone
 remembering to: every numpy array and every plain scalar (bool, int, float, str, None, and
 lists or tuples of them) of every iceload object that is not a frozen dataclass, and of the
-dictionaries they hold (``State.extra``). Not saved: frozen dataclasses (``Model``, beam
+dictionaries and objects they hold (a method's ``State.own`` fields). Not saved: frozen dataclasses (``Model``, beam
 properties: rebuilt from the case), pydantic sections, objects of other packages (meshes,
 files), tuples holding arrays (caches such as the beam's factorisation, recomputed), and what
 a class names in ``CHECKPOINT_EXCLUDE`` (constant geometry, back references). One array that
@@ -201,7 +201,7 @@ def _set(container, key, value):
 def restore(roots: dict, ckpt: Checkpoint) -> None:
     """Put the checkpoint's values into a freshly built run's objects (same case)."""
     try:
-        # dicts first (a formulation's State.extra may not hold all its keys yet)
+        # dicts first (a dict the run builds lazily may not hold all its keys yet)
         for path in sorted(p for p in ckpt.scalars if p.endswith("/@dict")):
             c, k = _navigate(roots, path[:-len("/@dict")])
             if _get(c, k) is None:

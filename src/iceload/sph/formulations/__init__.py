@@ -4,8 +4,8 @@ each is registered in the method registry (config/methods.py), which names its c
 The protocol (see symmetric.py, the reference implementation):
 
 - ``__init__(model)``; ``name``; ``passes`` (names, in order); ``fields``;
-- ``allocate(state)``: add the formulation's own evolving per-particle arrays to
-  ``state.extra`` (called once by the solver before the first step);
+- ``allocate(state)``: set ``state.own`` to a dataclass of the formulation's own evolving
+  per-particle arrays, or leave it None (called once by the solver before the first step);
 - ``skip_mask(state)``: particles out of the SPH sums;
 - ``stable_dt(state, cfl, vmax)``;
 - ``internal_acceleration(state, nlist, dt)``: advance stress, density and failure over dt

@@ -12,10 +12,10 @@ neighbourhood is ill-conditioned (lambda_min(S)/(tr S/dim) < 0.1: single layers,
 few-particle fragments), lambda = QL (tr M2/dim)(1 - r/0.1)^2, so every well-posed
 neighbourhood - free surfaces, edges and corners included - is exact (patch test to round-off);
 an isolated particle falls back to the constant basis (grad psi = 0). M_i^{-1} is stored per
-particle (state.extra["mls_minv"], (N, 4, 4)); grad psi is recomputed on the fly.
+particle (state.own.minv, (N, 4, 4)); grad psi is recomputed on the fly.
 
 Passes, every step (sph/mls_loops.py):
-1. volume: V_i^n = m_i / rho_i^n (state.extra["mls_volume0"]), the weights of this step;
+1. volume: V_i^n = m_i / rho_i^n (state.own.volume0), the weights of this step;
 2. deformation_stress: M_i^{-1}, L_i = sum_j (v_j - v_i) (x) grad psi_j(x_i), stress update
    (constitutive/ice.update_ice_stress: Jaumann, J2 return, failure), stress/plastic work;
 3. density: rho_i <- rho_i exp(-tr(L_i) dt), V_i = m_i / rho_i (after the gather pass);
@@ -37,6 +37,8 @@ Stable step: dt = cfl * dt_length / (c + max |v|) (the symmetric rule).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ...constitutive.crushed import rubble
@@ -46,14 +48,24 @@ from ..mls_loops import (mls_deformation_pass, mls_density_pass, mls_force_pass,
 from ..physics.mls import youngs_modulus
 from ..support import SupportList
 
-EXTRA = ("mls_minv", "mls_volume0", "mls_force_tensor", "mls_status", "mls_skip")
+
+
+@dataclass
+class MLSFields:
+    """The MLS formulation's own per-particle state (state.own)."""
+    minv: np.ndarray           # (N, 4, 4) M^{-1} of the moment matrix
+    volume0: np.ndarray        # (N,) start-of-step volumes m / rho (this step's weights)
+    force_tensor: np.ndarray   # (N, 3, 3) V sigma - T / 2
+    status: np.ndarray         # (N,) uint8: 0 exact, 1 QL-regularised, 2 constant basis
+    skip: np.ndarray           # (N,) uint8 step snapshot of skip_mask
 
 
 class MLSFormulation:
     name = "mls"
     passes = ("volume", "deformation_stress", "density", "stabilization", "force")
     fields = ("position", "velocity", "density", "stress", "plastic_strain", "failed",
-              "velocity_gradient", "volume", "acceleration", "visc_power") + EXTRA[:4]
+              "velocity_gradient", "volume", "acceleration", "visc_power", "own.minv",
+              "own.volume0", "own.force_tensor", "own.status")
 
     def __init__(self, model, ql: float = 0.01, stabilization: float = 0.1):
         if ql < 0.0 or stabilization < 0.0:
@@ -72,16 +84,11 @@ class MLSFormulation:
         self.support = SupportList(model.num_particles, model.support, model.h, positive=False)
 
     def allocate(self, state) -> None:
-        """state.extra: mls_minv (N,4,4) M^{-1}; mls_volume0 (N,) start-of-step volumes;
-        mls_force_tensor (N,3,3) V sigma - T/2; mls_status (N,) uint8 (0 exact,
-        1 QL-regularised, 2 constant basis); mls_skip (N,) uint8 step snapshot of skip_mask."""
+        """state.own = MLSFields (see there)."""
         n = state.position.shape[0]
-        minv = np.zeros((n, 4, 4))
-        state.extra["mls_minv"] = minv
-        state.extra["mls_volume0"] = self.model.mass / state.density
-        state.extra["mls_force_tensor"] = np.zeros((n, 3, 3))
-        state.extra["mls_status"] = np.zeros(n, dtype=np.uint8)
-        state.extra["mls_skip"] = np.zeros(n, dtype=np.uint8)
+        state.own = MLSFields(np.zeros((n, 4, 4)), self.model.mass / state.density,
+                              np.zeros((n, 3, 3)), np.zeros(n, dtype=np.uint8),
+                              np.zeros(n, dtype=np.uint8))
 
     def skip_mask(self, state) -> np.ndarray:
         """Particles that left the SPH sums (failed, in the 'remove' mode; loose rubble in
@@ -96,21 +103,22 @@ class MLSFormulation:
 
     def internal_acceleration(self, state, nlist, dt: float) -> None:
         m = self.model
-        ex = state.extra
-        if "mls_minv" not in ex:
+        ex = state.own
+        if not isinstance(ex, MLSFields):
             self.allocate(state)
-        skip = ex["mls_skip"]
+            ex = state.own
+        skip = ex.skip
         np.copyto(skip, self.skip_mask(state))
-        vol0 = ex["mls_volume0"]
+        vol0 = ex.volume0
         np.divide(m.mass, state.density, out=vol0)
-        minv = ex["mls_minv"]
-        Q = ex["mls_force_tensor"]
+        minv = ex.minv
+        Q = ex.force_tensor
         pair_j, pair_n = self.support.update(state.position, nlist, skip)
         mls_deformation_pass(state.position, state.velocity, m.mass, vol0, m.h, m.kernel, m.dim,
                              nlist.offsets, pair_j, pair_n, skip, self.ql,
                              state.stress, state.plastic_strain, state.crush,
                              state.failed, m.material_table, m.failed_mode, dt, minv,
-                             ex["mls_status"], state.velocity_gradient, state.stress_work,
+                             ex.status, state.velocity_gradient, state.stress_work,
                              state.plastic_work, state.crushed_work, state.newly_failed)
         mls_density_pass(state.velocity_gradient, m.mass, state.density, dt, state.volume)
         mls_stabilization_pass(state.position, state.velocity, m.mass, state.density,

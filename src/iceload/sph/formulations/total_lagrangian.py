@@ -33,7 +33,7 @@ depends on x), so its power is not sign-definite; it is booked, with sign and wi
 leapfrog's trapezoidal time-centring (tl_force_pass), in state.visc_power (the protocol's
 "viscosity and stabilisation" power) so that the solver's viscous_dissipation and the energy
 account close; the cumulative hourglass work per particle is
-state.extra["hourglass_work"] (J) for diagnostics. The vector (non-central) form does not
+state.own.hourglass_work (J) for diagnostics. The vector (non-central) form does not
 conserve angular momentum exactly (the PK1 and viscosity forces do).
 
 Monaghan viscosity: current configuration (v_ij, x_ij, current densities rho0/J), reference
@@ -50,7 +50,7 @@ Failure and bonds (``skip``: out of every sum, bonds cut, neighbours recompute C
 - ``keep``: flagged only (stress and hourglass as before);
 - in every mode a particle is *invalid* when its J leaves (0.1, 10) or it has no active bond
   left: it is flagged failed (newly_failed too), gets zero stress and leaves every sum from
-  the next step on (state.extra["tl_cut"] = 1; LAMMPS TLSPH deletes such particles).
+  the next step on (state.own.cut = 1; LAMMPS TLSPH deletes such particles).
 
 Within a step both passes use the skip snapshot taken at its start (a particle failing during
 the step still closes the step's bonds consistently).
@@ -58,6 +58,8 @@ the step still closes the step's bonds consistently).
 Stable step: dt = cfl * dt_length / (c + vmax), as the symmetric formulation.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -72,14 +74,28 @@ J_MIN = 0.1
 J_MAX = 10.0
 
 
+@dataclass
+class TLFields:
+    """The total Lagrangian formulation's own per-particle state (state.own)."""
+    deformation_gradient: np.ndarray   # (N, 3, 3) F
+    deformation_rate: np.ndarray       # (N, 3, 3) dF/dt
+    cut: np.ndarray                    # (N,) uint8: bonds cut, the particle is invalid
+    hourglass_work: np.ndarray         # (N,) J, cumulative work against the hourglass force
+
+    @classmethod
+    def allocate(cls, n: int) -> "TLFields":
+        return cls(np.broadcast_to(np.eye(3), (n, 3, 3)).copy(), np.zeros((n, 3, 3)),
+                   np.zeros(n, dtype=np.uint8), np.zeros(n))
+
+
 class TotalLagrangian:
     name = "total_lagrangian"
     uses_current_neighbors = False   # reference bonds only: the solver skips its Verlet list
     passes = ("deformation", "force")
     fields = ("position", "velocity", "density", "stress", "plastic_strain", "failed",
               "correction", "corrected_stress", "velocity_gradient", "volume", "acceleration",
-              "extra.deformation_gradient", "extra.deformation_rate", "extra.tl_cut",
-              "extra.hourglass_work")
+              "own.deformation_gradient", "own.deformation_rate", "own.cut",
+              "own.hourglass_work")
 
     def __init__(self, model, stabilization: float = 0.1):
         if stabilization < 0.0:
@@ -99,29 +115,18 @@ class TotalLagrangian:
         self._hg_on = np.zeros(n)
 
     def allocate(self, state) -> None:
-        """state.extra: deformation_gradient F (N,3,3), deformation_rate dF (N,3,3),
-        tl_cut (N,) uint8 (bonds cut: invalid particles), hourglass_work (N,) J (cumulative
-        work against the hourglass force). Idempotent (also called by
-        internal_acceleration)."""
-        n = self.model.num_particles
-        ex = state.extra
-        if "deformation_gradient" not in ex:
-            ex["deformation_gradient"] = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-        if "deformation_rate" not in ex:
-            ex["deformation_rate"] = np.zeros((n, 3, 3))
-        if "tl_cut" not in ex:
-            ex["tl_cut"] = np.zeros(n, dtype=np.uint8)
-        if "hourglass_work" not in ex:
-            ex["hourglass_work"] = np.zeros(n)
+        """state.own = TLFields (deformation gradient, its rate, cut bonds, hourglass work).
+        Idempotent (also called by internal_acceleration)."""
+        if not isinstance(state.own, TLFields):
+            state.own = TLFields.allocate(self.model.num_particles)
 
     def skip_mask(self, state) -> np.ndarray:
         """Particles out of the sums (a snapshot, not aliased to state arrays): cut ones,
         failed ones in the 'remove' mode and loose rubble in the 'crushed' mode."""
-        cut = state.extra.get("tl_cut")
-        if cut is None:
-            self._skip[:] = 0
+        if isinstance(state.own, TLFields):
+            self._skip[:] = state.own.cut
         else:
-            self._skip[:] = cut
+            self._skip[:] = 0
         if self.model.failed_mode == REMOVE:
             np.bitwise_or(self._skip, state.failed, out=self._skip)
         elif self.model.failed_mode == CRUSHED:
@@ -141,7 +146,7 @@ class TotalLagrangian:
         (``nlist`` is ignored: the reference bonds are used)."""
         m = self.model
         self.allocate(state)
-        ex = state.extra
+        ex = state.own
         skip = self.skip_mask(state)
         b = self.bonds
         pair_j, pair_n = self.support.update(self.reference, b, skip)
@@ -149,15 +154,15 @@ class TotalLagrangian:
                             m.density0, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
                             state.stress, state.plastic_strain, state.crush,
                             state.failed, m.material_table, m.failed_mode, dt, J_MIN, J_MAX,
-                            state.correction, ex["deformation_gradient"],
-                            ex["deformation_rate"], state.velocity_gradient,
+                            state.correction, ex.deformation_gradient,
+                            ex.deformation_rate, state.velocity_gradient,
                             state.corrected_stress, state.density, state.volume,
-                            ex["tl_cut"], state.stress_work, state.plastic_work,
+                            ex.cut, state.stress_work, state.plastic_work,
                             state.crushed_work, state.newly_failed)
         tl_force_pass(self.reference, state.position, state.velocity, m.mass, m.density0,
                       state.density, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
-                      ex["tl_cut"], state.failed, m.failed_mode, state.corrected_stress,
-                      ex["deformation_gradient"], ex["deformation_rate"], m.material_table,
+                      ex.cut, state.failed, m.failed_mode, state.corrected_stress,
+                      ex.deformation_gradient, ex.deformation_rate, m.material_table,
                       m.viscosity_alpha, m.viscosity_beta, self.stabilization,
                       self.youngs_modulus, dt, state.acceleration, state.visc_power, self._hg_power,
-                      ex["hourglass_work"], self._hg_on)
+                      ex.hourglass_work, self._hg_on)
