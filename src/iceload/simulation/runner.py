@@ -195,7 +195,11 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     loads_w = LoadsWriter(out)
     energy_w = EnergyWriter(out, solver.energy_columns)
     vtk_w = VTKWriter(out, structure, solver.vtk_cells) if case.time.snapshot_interval > 0 else None
-    writers = [w for w in (loads_w, energy_w, vtk_w) if w is not None]
+    # the outputs and their cadences: rows every time.output_interval, frames every
+    # time.snapshot_interval (at a row time); the local-pressure rows go with the panels
+    rows = [loads_w, energy_w]
+    frames = [vtk_w] if vtk_w is not None else []
+    writers = rows + frames
     row_writers = {"loads.csv": loads_w, "energy.csv": energy_w}
     if pressure.writer is not None:
         row_writers["local_pressure.csv"] = pressure.writer
@@ -243,10 +247,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             w.open()
         pressure.open()
         f0 = frame(np.zeros(6))
-        loads_w.write(f0)
-        energy_w.write(f0)
-        if vtk_w:
-            vtk_w.write(f0)
+        for w in writers:
+            w.write(f0)
     dt0 = loop.dt0
     bar = None
     if progress:
@@ -291,14 +293,15 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                 fr = frame(loop.interval_sum / loop.interval_time, loop.interval_time)
                 pressure.panels(loop.interval_time, state.t)
                 check_state(model, state, fr.energy)
-                loads_w.write(fr)
-                energy_w.write(fr)
+                for w in rows:
+                    w.write(fr)
                 loop.last_row = fr.reaction.copy()
                 loop.interval_sum[:] = 0.0
                 loop.interval_time = 0.0
                 loop.next_out = next_multiple(state.t + 1e-9 * out_dt, out_dt)
-                if vtk_w and state.t >= loop.next_snap - 1e-9 * out_dt:
-                    vtk_w.write(fr)
+                if frames and state.t >= loop.next_snap - 1e-9 * out_dt:
+                    for w in frames:
+                        w.write(fr)
                     loop.next_snap = next_multiple(state.t + 1e-9 * out_dt, snap_dt)
             # a periodic checkpoint after a full step (not after the last, shortened one: a
             # resume to a later end must go on as a run straight through would)
