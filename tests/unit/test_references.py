@@ -81,3 +81,70 @@ def test_ralston_by_hand_without_friction():
 def test_ralston_rejects_what_it_cannot_do(args):
     with pytest.raises(ValueError):
         ralston_breaking(*args)
+
+
+# OpenFAST's IceFloe module ships a worked example with its results (test/GLA_proto_flex_ISO
+# and _IEC: a 5 m, 60 degree cone in 1 m ice, sigma_f 0.7 MPa, E 8 GPa, nu 0.3, ice 916.2 and
+# water 999.8 kg/m^3, ice-cone friction 0.15; ISO: rubble 3 m high, porosity 0.3, slope 40
+# deg, friction angle 45 deg, ice-ice friction 0.05, no cohesion; IEC: ride-up 2.5 m, cone
+# top diameter 1.5 m; g = 9.80665). IceFloe computes in single precision: 3 digits.
+ICEFLOE_ISO = {"pile_up": 2242.0, "lifting": 2.09678e5, "turning": 42609.0,
+               "ride_up": 4.08262e5, "breaking": 1.84414e6, "horizontal": 2.65997e6}
+
+
+def test_iso19906_sloping_reproduces_icefloes_worked_example():
+    from iceload.references.sloping import iso19906_sloping
+    r = iso19906_sloping(5.0, 1.0, 0.7e6, 8.0e9, 60.0, 0.15, 3.0, ice_density=916.2,
+                         water_density=999.8, poisson_ratio=0.3, rubble_porosity=0.3,
+                         rubble_angle_deg=40.0, rubble_friction_angle_deg=45.0,
+                         ice_ice_friction=0.05, rubble_cohesion=0.0)
+    for term, published in ICEFLOE_ISO.items():
+        assert getattr(r, term) == pytest.approx(published, rel=1e-3), term
+
+
+def test_ralston_sloping_reproduces_icefloes_worked_example():
+    from iceload.references.sloping import ralston_sloping
+    r = ralston_sloping(5.0, 1.0, 0.7e6, 60.0, 0.15, 2.5, 1.5, ice_density=916.2,
+                        foundation_density=916.2)
+    assert r.horizontal == pytest.approx(3.74475e6, rel=1e-3)
+    assert r.horizontal == pytest.approx(r.breaking + r.ride_up, rel=1e-12)
+    # with the water as the breaking term's foundation (the default) it is 0.4 % higher
+    w = ralston_sloping(5.0, 1.0, 0.7e6, 60.0, 0.15, 2.5, 1.5, ice_density=916.2,
+                        water_density=999.8)
+    assert w.horizontal / r.horizontal - 1.0 == pytest.approx(0.0038, abs=5e-4)
+
+
+def test_the_elliptic_integrals_of_the_ride_up_term():
+    """Hastings' approximations (Abramowitz & Stegun 17.3.34, 17.3.36) against scipy."""
+    from scipy.special import ellipe, ellipk
+
+    from iceload.references.sloping import _elliptic_e, _elliptic_k
+    for deg in (10.0, 30.0, 45.0, 60.0, 75.0):
+        k = math.sin(math.radians(deg))
+        assert _elliptic_k(k) == pytest.approx(ellipk(k * k), abs=5e-5)
+        assert _elliptic_e(k) == pytest.approx(ellipe(k * k), abs=5e-5)
+
+
+def test_iso19906_sloping_without_rubble_by_hand():
+    """h_r = 0: only breaking and block turning, and no circumferential crack: l_c = D."""
+    from iceload.references.sloping import iso19906_sloping
+    D, h, sf, E, a, mu, rho_i, rho_w, g = 3.0, 0.5, 4.0e6, 5.0e9, 45.0, 0.1, 900.0, 1025.0, 9.81
+    r = iso19906_sloping(D, h, sf, E, a, mu, 0.0, ice_density=rho_i, water_density=rho_w,
+                         circumferential_crack=False, g=g)
+    ar = math.radians(a)
+    xi = (math.sin(ar) + mu * math.cos(ar)) / (math.cos(ar) - mu * math.sin(ar))
+    hb = 0.68 * xi * sf * (rho_w * g * h ** 5 / E) ** 0.25 * D
+    ht = 1.5 * D * h ** 2 * rho_i * g * math.cos(ar) / (math.sin(ar) - mu * math.cos(ar))
+    assert r.pile_up == r.ride_up == r.lifting == 0.0 and r.crack_length == D
+    assert r.horizontal == pytest.approx((hb + ht) / (1.0 - hb / (sf * D * h)), rel=1e-12)
+    with pytest.raises(ValueError, match="cannot slide up"):
+        iso19906_sloping(D, h, sf, E, 80.0, 0.2, 0.0)
+
+
+def test_a_ring_case_reports_the_sloping_references():
+    import iceload
+    from iceload.simulation.reference_loads import sloping_references
+    ref = sloping_references(iceload.load_case("paper-ring"))
+    assert ref["inputs"]["waterline_diameter"] == 3.0 and ref["inputs"]["cone_angle_deg"] == 45
+    assert 0.5e6 < ref["iso19906"]["horizontal"] < ref["ralston"]["horizontal"] < 5e6
+    assert sloping_references(iceload.load_case("paper-smooth")) is None

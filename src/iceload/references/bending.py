@@ -51,7 +51,7 @@ def croasdale_breaking(width: float, thickness: float, flexural_strength: float,
 
 def ralston_breaking(diameter: float, thickness: float, flexural_strength: float,
                      slope_deg: float, friction: float = 0.0,
-                     water_density: float = 1025.0) -> float:
+                     water_density: float = 1025.0, g: float = G) -> float:
     """Horizontal breaking force H_B (N) of level ice on an upward-breaking cone of waterline
     diameter ``diameter`` and angle ``slope_deg`` from the horizontal (Ralston 1977)."""
     if min(diameter, thickness, flexural_strength, water_density) <= 0.0:
@@ -64,7 +64,7 @@ def ralston_breaking(diameter: float, thickness: float, flexural_strength: float
     if g_r * friction >= 1.0:
         raise ValueError(f"slope {slope_deg} deg with friction {friction}: g_r mu >= 1, the "
                          "ice cannot ride up the cone; the formula does not apply")
-    gg = water_density * G * diameter ** 2 / (4.0 * flexural_strength * thickness)
+    gg = water_density * g * diameter ** 2 / (4.0 * flexural_strength * thickness)
     y = 2.711
     x = 1.0 + 1.0 / math.sqrt(3.0 * gg + 0.5 * y)
     bracket = gg * (x - 1.0) * (x + 2.0) + (1.0 + y * x * math.log(x)) / (x - 1.0)

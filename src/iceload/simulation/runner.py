@@ -22,12 +22,13 @@ from ..io.plots import plot_displacement, plot_loads
 from ..io.vtk import VTKWriter
 from ..model.builder import build
 from ..model.model import ramp_integral
+from ..motion.integrator import kinetic_energy, max_speed
 from ..references import iso19906_range
 from ..sph.formulations import make_formulation
 from ..sph.solver import SPHSolver
-from ..motion.integrator import kinetic_energy, max_speed
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
+from .reference_loads import sloping_references
 from .run_folder import acquire_output, clear_previous_run, seal, write_json
 from .threads import ThreadGovernor
 
@@ -479,6 +480,7 @@ def _summary(case, model, state, solver, energy, wall, dt, figures, references,
         if energy["balance_error"].size else 0.0,
         **_energy_split(energy),
         "iso19906_crushing": references,
+        "sloping_references": sloping_references(case),
         "version": __version__,
         **({"hourglass_to_internal": last.get("hourglass_energy", 0.0)
             / max(abs(last.get("internal", 0.0)), 1e-30)} if mesh else {}),

@@ -188,8 +188,17 @@ def _sustained(cells, means, means_study, shapes, methods, mode):
     case = o.spec.case()
     iso = iso19906_range(case.structure.diameter, case.ice.thickness)
     lines += ["", "ISO 19906 for the smooth column: " + ", ".join(
-        f"{k} {_mn(v)} MN" for k, v in iso.items()) + ".", ""]
-    return lines
+        f"{k} {_mn(v)} MN" for k, v in iso.items()) + "."]
+    if "ring" in shapes:
+        from ..simulation.reference_loads import sloping_references
+        ring = [o for k, o in cells.items() if k[0] == "ring"]
+        ref = sloping_references(ring[0].spec.case()) if ring else None
+        if ref:
+            vals = [f"{name} {_mn(ref[key].get('horizontal'))} MN" for key, name in
+                    (("iso19906", "ISO 19906 A.8.2.4.4"), ("ralston", "Ralston / IEC 61400-3"))]
+            lines.append("Sloping-structure references for the ring (as an upward-breaking "
+                         "cone, no rubble; see the references below): " + ", ".join(vals) + ".")
+    return lines + [""]
 
 
 def _runs(outcomes):
@@ -251,7 +260,40 @@ def _references(outcomes):
                      "H_B only (no ride-up) |")
     except ValueError as exc:
         lines.append(f"| Ralston plastic limit, ring upper face | – | {exc} |")
+    lines += _sloping_lines(outcomes)
     return lines + [""]
+
+
+def _ring_case(outcomes):
+    ring = [o for o in outcomes if o.spec.shape == "ring"]
+    return (ring[0] if ring else outcomes[0]).spec.case() if outcomes else None
+
+
+def _sloping_lines(outcomes):
+    """The full sloping-structure methods for the ring read as a cone (with ride-up)."""
+    from ..simulation.reference_loads import sloping_references
+    case = _ring_case(outcomes)
+    ref = sloping_references(case) if case is not None else None
+    if ref is None:
+        return []
+    inp = ref["inputs"]
+    out = []
+    for key, label, terms in (
+            ("iso19906", "ISO 19906 A.8.2.4.4 sloping structure (Croasdale & Cammaert 1994)",
+             "H_B {breaking} + H_T {turning} MN (no rubble: H_P = H_R = H_L = 0), "
+             "crack length {crack_length} m"),
+            ("ralston", "Ralston / IEC 61400-3 sloping structure", "H_B {breaking} + ride-up "
+             "H_R {ride_up} MN (one layer, to the column's diameter)")):
+        r = ref[key]
+        if "error" in r:
+            out.append(f"| {label}, ring | – | {r['error']} |")
+            continue
+        t = terms.format(**{k: (f"{v / 1e6:.3f}" if k != "crack_length" else f"{v:.1f}")
+                            for k, v in r.items() if isinstance(v, float)})
+        out.append(f"| {label}, ring as an upward-breaking cone ({inp['cone_angle_deg']:g} "
+                   f"deg) | {_mn(r['horizontal'])} | D = {inp['waterline_diameter']} m, "
+                   f"sigma_f = {inp['flexural_strength'] / 1e6:.3g} MPa; {t} |")
+    return out
 
 
 def _figures(out: Path, cells, shapes, methods):
