@@ -59,6 +59,19 @@ def _parser() -> argparse.ArgumentParser:
                        help="local Dask worker processes, one run each (default 2)")
     where.add_argument("--scheduler", default=None, metavar="ADDR",
                        help="an existing Dask scheduler, e.g. tcp://host:8786")
+    sw = sub.add_parser("sweep", help="a base case with parameters varied, in parallel: one "
+                                      "table, plots and a report")
+    sw.add_argument("definition", help="sweep TOML file ([sweep] base, mode, set, vary)")
+    sw.add_argument("--out", default=None,
+                    help="output directory (default results/sweeps/<name>)")
+    sw.add_argument("--dry-run", action="store_true",
+                    help="list the points and the cost estimate, run nothing")
+    swhere = sw.add_mutually_exclusive_group()
+    swhere.add_argument("--workers", type=int, default=2,
+                        help="local Dask worker processes, one run each (default 2)")
+    swhere.add_argument("--scheduler", default=None, metavar="ADDR",
+                        help="an existing Dask scheduler, e.g. tcp://host:8786 (a SLURM "
+                             "cluster with dask-jobqueue: docs/sweeps.md)")
     sub.add_parser("cases", help="list the built-in cases")
     sub.add_parser("info", help="version, numba, threads, cache location")
     return p
@@ -188,6 +201,28 @@ def _cmd_paper(args) -> int:
     return 0 if not bad else 1
 
 
+def _cmd_sweep(args) -> int:
+    from .studies.sweep import cost, load_sweep, run_sweep
+    if args.workers is not None and args.workers < 1:
+        raise CaseError(f"--workers = {args.workers}: must be >= 1")
+    if args.dry_run:
+        sweep = load_sweep(args.definition)
+        total, ests = cost(sweep.points, 1)
+        for pt, e in zip(sweep.points, ests):
+            print(f"{pt.name:48s} {e.particles:>9,d} particles {e.steps:>9,d} steps "
+                  f"~{e.wall_s:8.0f} s")
+        print(f"{len(sweep.points)} runs, ~{total:.0f} s on one core "
+              f"(~{total / args.workers:.0f} s on {args.workers} workers)")
+        return 0
+    sweep, table, report = run_sweep(args.definition, args.out, args.workers, args.scheduler,
+                                     progress=lambda line: print(line, flush=True))
+    bad = [r for r in table if r["status"] not in ("completed", "reused")]
+    for r in bad:
+        print(f"iceload: {r['run']}: {r['status']}: {r['message']}", file=sys.stderr)
+    print(f"{len(table) - len(bad)} of {len(table)} runs finished; report: {report}")
+    return 0 if not bad else 1
+
+
 def _cmd_cases(args) -> int:
     from .config import builtin_cases
     for name, line in builtin_cases().items():
@@ -210,7 +245,8 @@ def _cmd_info(args) -> int:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     commands = {"run": _cmd_run, "validate": _cmd_validate, "cases": _cmd_cases, "info": _cmd_info,
-                "verify": _cmd_verify, "paper": _cmd_paper}
+                "verify": _cmd_verify, "paper": _cmd_paper,
+                "sweep": _cmd_sweep}
     if args.command is None:
         args = _parser().parse_args(["run", *(argv or [])])
     try:
