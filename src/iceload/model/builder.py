@@ -82,6 +82,13 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
     lo = position.min(axis=0)
     hi = position.max(axis=0)
     margin = max(float((hi - lo).max()), 10.0)
+    lo = lo - margin
+    hi = hi + margin
+    if g > 0.0 and not case.environment.water:
+        # without water, loose rubble falls freely below the sheet: the domain reaches as far
+        # down as free fall goes within the run, so that falling ice is not taken for a
+        # particle flung out by a blow-up (a 2 s run without it stopped at 1.64 s)
+        lo[dim - 1] -= 0.5 * g * case.time.end ** 2
     model = Model(
         dim=dim, kernel=kind, h=h, support=support, dt_length=0.5 * support, spacing=dx,
         position0=position, mass=np.full(n, mat.density * cell_volume),
@@ -105,7 +112,7 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
         artificial_stress=case.method.artificial_stress,
         artificial_stress_exponent=case.method.artificial_stress_exponent,
         w_spacing=kernel_w(dx, h, kind, dim),
-        bounds=np.stack([lo - margin, hi + margin]),
+        bounds=np.stack([lo, hi]),
         removed_at_start=removed,
     )
     drift = np.array(case.ice.drift_velocity, dtype=np.float64)
