@@ -42,4 +42,9 @@ def test_crushed_ice_carries_the_load_and_the_energy_closes(two_cadences):
     e = s["energy_end"]
     assert s["energy_balance_error"] < 0.01
     assert e["crushing_work"] > 0.5 * e["internal"]
-    assert not s["warnings"]
+    # the one warning this tiny case earns: its load keeps growing (2 m of ice between the
+    # driven band and the column: the crushed ice is trapped and compacted, 2 MN over the
+    # first half of its steady window, ~100 MN over the second), which the drift check
+    # reports; a real case has room for the crushed ice to extrude
+    assert s["steady_drift"] and len(s["warnings"]) == 1
+    assert s["warnings"][0].startswith("the load drifts within the steady window")

@@ -168,3 +168,19 @@ def test_uncertainty_needs_a_few_bins():
     from iceload.simulation.load_history import mean_uncertainty
     assert mean_uncertainty(np.array([0.0, 1e-3]), np.array([0.0, 1.0]), 0.0, 2e-3, 1e-3) \
         == (None, None, None)
+
+
+def _impulse(f, dt):
+    t = dt * np.arange(1, len(f) + 1)
+    return np.concatenate([[0.0], t]), np.concatenate([[0.0], np.cumsum(f * dt)])
+
+
+def test_a_load_still_building_up_is_flagged_and_a_steady_one_is_not():
+    from iceload.simulation.load_history import halves
+    dt, n = 1e-3, 2000
+    noise = 0.2e6 * _ar1(0.8, n, 3)
+    tt, ii = _impulse(1.5e6 + 1.0e6 * np.arange(n) / n + noise, dt)     # +1 MN over 2 s
+    (m1, m2), drift = halves(tt, ii, 0.0, n * dt)
+    assert drift and m2 - m1 == pytest.approx(0.5e6, rel=0.1)
+    tt, ii = _impulse(2.0e6 + noise, dt)
+    assert halves(tt, ii, 0.0, n * dt)[1] is False

@@ -25,7 +25,12 @@ with ``time.output_interval`` (a peak read off 0.5 ms rows was 23 times the one 
   integrated autocorrelation time (``load_correlation_time_s``); N / tau is
   ``steady_independent_samples``. With fewer than MIN_INDEPENDENT of them the error estimate
   is itself rough (a run too short for its cycles; the CLI says so). Two runs' means differ
-  significantly only beyond about twice their combined error.
+  significantly only beyond about twice their combined error;
+- **drift** ``steady_halves`` (the means of the steady window's two halves) and
+  ``steady_drift``: true when they differ by more than DRIFT_FRACTION and more than twice
+  their combined error - the load is still building up (or decaying) and the steady mean
+  depends on the window; the summary warns. Found on the smooth column at 0.125 m: 1.97 MN
+  over 0.43-1 s, 2.56 MN over 1-2 s, while the 0.25 m run was level from 0.3 s.
 
 It also integrates, per step, the horizontal force that failed (crushed) particles put on the
 structure, and the largest out-of-plane speed |v_z| of the ice, so that a user sees whether
@@ -43,6 +48,7 @@ MIN_STEADY = 0.2         # ... and lasting at least this share of the run after 
 UNCERTAINTY_BIN = 1e-3   # s: bins of the steady load for its autocorrelation
 SOKAL_C = 5.0            # automatic window of the integrated autocorrelation time (Sokal)
 MIN_INDEPENDENT = 10.0   # fewer independent samples than this: the mean's error is itself rough
+DRIFT_FRACTION = 0.1     # halves of the steady window differing by more: a drift (if significant)
 
 
 def integrated_time(x, c: float = SOKAL_C) -> float:
@@ -68,6 +74,23 @@ def integrated_time(x, c: float = SOKAL_C) -> float:
     if not ok.any():
         return float(n)
     return float(min(max(taus[np.argmax(ok)], 1.0), n))
+
+
+def halves(impulse_times, impulse, t0, t1):
+    """([mean over the first half, mean over the second half] of [t0, t1], and whether they
+    differ significantly: by more than DRIFT_FRACTION of the mean and more than twice their
+    combined standard error - the load is still building up or decaying, and the steady mean
+    depends on where the window starts)."""
+    tm = 0.5 * (t0 + t1)
+    i0, im, i1 = np.interp([t0, tm, t1], impulse_times, impulse)
+    m1, m2 = (im - i0) / (tm - t0), (i1 - im) / (t1 - tm)
+    e1 = mean_uncertainty(impulse_times, impulse, t0, tm, UNCERTAINTY_BIN)[0]
+    e2 = mean_uncertainty(impulse_times, impulse, tm, t1, UNCERTAINTY_BIN)[0]
+    mean = 0.5 * (m1 + m2)
+    drift = bool(e1 is not None and e2 is not None and abs(mean) > 0.0
+                 and abs(m2 - m1) > DRIFT_FRACTION * abs(mean)
+                 and abs(m2 - m1) > 2.0 * math.hypot(e1, e2))
+    return [float(m1), float(m2)], drift
 
 
 def mean_uncertainty(impulse_times, impulse, t0, t1, bin_width):
@@ -282,9 +305,11 @@ class LoadHistory:
             out["mean_horizontal_force_stderr"] = err
             out["load_correlation_time_s"] = tau_s
             out["steady_independent_samples"] = n_ind
+            out["steady_halves"], out["steady_drift"] = halves(t, d[:, 3], t0, t1)
         else:
             out.update(mean_horizontal_force=0.0, crushed_load_fraction=None, peak_steady=0.0,
                        std_horizontal_force=0.0, mean_horizontal_force_stderr=None,
-                       load_correlation_time_s=None, steady_independent_samples=None)
+                       load_correlation_time_s=None, steady_independent_samples=None,
+                       steady_halves=None, steady_drift=None)
         out["max_out_of_plane_speed"] = float(d[late, 5].max()) if late.any() else 0.0
         return out

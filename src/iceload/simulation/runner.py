@@ -506,6 +506,11 @@ def _warnings(summary) -> list:
     if err > ENERGY_WARNING:
         out.append(f"energy balance error {err:.1%} (> {ENERGY_WARNING:.0%}): a local "
                    "numerical instability; the load figures are not to be trusted")
+    if summary.get("steady_drift"):
+        m1, m2 = summary["steady_halves"]
+        out.append(f"the load drifts within the steady window ({m1 / 1e6:.3f} MN over its first "
+                   f"half, {m2 / 1e6:.3f} MN over its second): it is still building up or "
+                   "decaying, so the steady mean depends on where the window starts; run longer")
     if summary.get("end_time", 0.0) < summary.get("crushing_window_start", 0.0):
         out.append("the run ended inside the start-up window: no crushing peak")
     removed = summary.get("particles_removed_at_start", 0)
