@@ -32,11 +32,38 @@ def spec_for(method: str, spacing: float, end: float, extra) -> RunSpec:
                                       ("time.snapshot_interval", 0.0), *extra))
 
 
-def row(method, spacing, s) -> dict:
+def late_mean(run_dir: Path, t0: float, t1: float):
+    """Mean horizontal load (N) over [t0, t1] from the run's 1 ms loads.csv rows."""
+    from iceload.studies.report import window_mean
+    return window_mean(run_dir / "loads.csv", t0, t1)
+
+
+def row_error(run_dir: Path, s) -> tuple:
+    """(stderr, independent samples): the summary's, or - for a run written before these
+    figures existed - the same estimate from its loads.csv rows (means over the output
+    interval, the estimator's bins)."""
+    if s.get("mean_horizontal_force_stderr") is not None:
+        return s["mean_horizontal_force_stderr"], s.get("steady_independent_samples")
+    import numpy as np
+
+    from iceload.io.csv import read_csv
+    from iceload.simulation.load_history import mean_uncertainty
+    d = read_csv(run_dir / "loads.csv")
+    t = np.asarray(d["time"])
+    f = np.hypot(d["Fx"], d["Fy"])
+    impulse = np.concatenate([[0.0], np.cumsum(f[1:] * np.diff(t))])
+    t0, t1 = s["steady_window"]
+    err, _, n_ind = mean_uncertainty(t, impulse, t0, t1, float(np.median(np.diff(t))))
+    return err, n_ind
+
+
+def row(method, spacing, s, run_dir: Path) -> dict:
+    err, n_ind = row_error(run_dir, s)
+    t1 = s.get("end_time") or 0.0
     return {"method": method, "spacing": spacing, "particles": s.get("particles"),
             "mean": s.get("mean_horizontal_force"),
-            "stderr": s.get("mean_horizontal_force_stderr"),
-            "independent_samples": s.get("steady_independent_samples"),
+            "stderr": err, "independent_samples": n_ind,
+            "mean_second_half_s": late_mean(run_dir, 0.5 * t1, t1) if t1 >= 1.0 else None,
             "peak": s.get("peak_horizontal_force"), "time_of_peak": s.get("time_of_peak"),
             "steady_window": s.get("steady_window"), "wall_time_s": s.get("wall_time_s")}
 
@@ -57,13 +84,15 @@ def compare(rows):
 def markdown(rows, iso) -> str:
     mn = lambda v: f"{v / 1e6:.3f}"  # noqa: E731
     out = ["| method | spacing (m) | particles | steady mean (MN) | +- std. error | independent "
-           "samples | mean vs finest | significant (> 2 errors) | crushing peak (MN) | "
-           "peak vs finest |", "|---" * 10 + "|"]
+           "samples | mean vs finest | significant (> 2 errors) | mean over the run's second "
+           "half (MN) | crushing peak (MN) | peak vs finest |", "|---" * 11 + "|"]
     for r in sorted(rows, key=lambda r: (r["method"], -r["spacing"])):
         sig = "-" if r["mean_significant"] is None else ("yes" if r["mean_significant"] else "no")
         out.append(f"| {r['method']} | {r['spacing']:g} | {r['particles']} | {mn(r['mean'])} | "
                    f"{mn(r['stderr'] or 0.0)} | {r['independent_samples'] or 0:.1f} | "
-                   f"{r['mean_vs_finest']:+.1%} | {sig} | {mn(r['peak'])} | "
+                   f"{r['mean_vs_finest']:+.1%} | {sig} | "
+                   f"{mn(r['mean_second_half_s']) if r['mean_second_half_s'] else '-'} | "
+                   f"{mn(r['peak'])} | "
                    f"{r['peak_vs_finest']:+.1%} |")
     out.append("")
     for method in sorted({r["method"] for r in rows}):
@@ -106,7 +135,7 @@ def main(argv=None):
             print(f"{method:18s} {spacing:6g} m  mean {s['mean_horizontal_force'] / 1e6:.3f} "
                   f"+- {(s.get('mean_horizontal_force_stderr') or 0) / 1e6:.3f} MN, "
                   f"peak {s['peak_horizontal_force'] / 1e6:.3f} MN  ({run_dir})", flush=True)
-            rows.append(row(method, spacing, s))
+            rows.append(row(method, spacing, s, run_dir))
             iso = sorted((s.get("iso19906_crushing") or {}).values())
     compare(rows)
     (out / "resolution.json").write_text(json.dumps({"end": args.end, "rows": rows}, indent=2))
