@@ -23,12 +23,11 @@ from ..io.vtk import VTKWriter
 from ..model.builder import build
 from ..model.model import ramp_integral
 from ..motion.integrator import kinetic_energy, max_speed
-from ..references import iso19906_range
 from ..sph.formulations import make_formulation
 from ..sph.solver import SPHSolver
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
-from .reference_loads import sloping_references
+from .reference_loads import crushing_references, sloping_references
 from .run_folder import acquire_output, clear_previous_run, seal, write_json
 from .threads import ThreadGovernor
 
@@ -190,8 +189,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     solver.initialize(state, control, dt_stable)
     account = EnergyAccount(model, state, solver)
 
-    width = case.structure.diameter
-    references = iso19906_range(width, case.ice.thickness) if model.dim == 3 else {}
+    references = crushing_references(case)
     pressure = LocalPressure(structure, out)
     loads_w = LoadsWriter(out)
     energy_w = EnergyWriter(out, solver.energy_columns)

@@ -191,8 +191,7 @@ def _sustained(cells, means, means_study, shapes, methods, mode):
         f"{k} {_mn(v)} MN" for k, v in iso.items()) + "."]
     if "ring" in shapes:
         from ..simulation.reference_loads import sloping_references
-        ring = [o for k, o in cells.items() if k[0] == "ring"]
-        ref = sloping_references(ring[0].spec.case()) if ring else None
+        ref = sloping_references(_ring_case(list(cells.values())))
         if ref:
             vals = [f"{name} {_mn(ref[key].get('horizontal'))} MN" for key, name in
                     (("iso19906", "ISO 19906 A.8.2.4.4"), ("ralston", "Ralston / IEC 61400-3"))]
