@@ -64,7 +64,8 @@ def profile(model, state, control, form, solver, dt, steps):
 def grid_contact(model, state, dt):
     """The contact pass of the same particles against the ring add-on's signed-distance grid,
     the lattice centred on the column so that every particle does the trilinear lookup."""
-    from iceload.contact.loops import contact_pass, sdf_arrays
+    from iceload.contact.loops import contact_pass, sdf_arrays, surface_record
+    from iceload.records import ContactOut, Penalty
     from iceload.geometry.shapes import build_structure
     from iceload.structure.structure import build_structure_model
     case = iceload.load_case("demo", {"structure.shape": "ring", "ice.spacing": model.spacing})
@@ -78,9 +79,9 @@ def grid_contact(model, state, dt):
     point = np.zeros_like(x)
 
     def run():
-        contact_pass(x, state.velocity, model.mass, ignore, structure.kind, structure.radius, 3,
-                     *grid, structure.motion, model.contact_stiffness, 0.1, 0.01, 0.01,
-                     model.contact_distance, dt, force, point, face)
+        contact_pass(x, state.velocity, model.mass, ignore, surface_record(structure, grid),
+                     Penalty(model.contact_stiffness, 0.1, 0.01, 0.01, model.contact_distance),
+                     dt, ContactOut(force, point, face))
     return run
 
 

@@ -45,6 +45,8 @@ def test_crushed_ice_carries_the_load_and_the_energy_closes(two_cadences):
     # the one warning this tiny case earns: its load keeps growing (2 m of ice between the
     # driven band and the column: the crushed ice is trapped and compacted, 2 MN over the
     # first half of its steady window, ~100 MN over the second), which the drift check
-    # reports; a real case has room for the crushed ice to extrude
-    assert s["steady_drift"] and len(s["warnings"]) == 1
-    assert s["warnings"][0].startswith("the load drifts within the steady window")
+    # reports; a real case has room for the crushed ice to extrude. Its case warns too: two
+    # particles through the ice, where the crushing peak is not resolution-converged
+    assert s["steady_drift"] and len(s["warnings"]) == 2
+    assert s["warnings"][0].startswith("ice.spacing = 0.25 puts 2 particles through")
+    assert s["warnings"][1].startswith("the load drifts within the steady window")

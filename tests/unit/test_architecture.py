@@ -29,3 +29,36 @@ def test_the_contract_can_fail(tmp_path):
     r = subprocess.run([shutil.which("lint-imports") or "lint-imports", "--config", str(cfg),
                         "--no-cache"], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode != 0 and "BROKEN" in r.stdout
+
+
+MAX_KERNEL_PARAMETERS = 12     # issue 15: passes take records (iceload.records), not arrays
+
+
+def _compiled_functions_with_many_parameters(source: str, limit: int):
+    """(name, count) of every function decorated with njit/jit in ``source`` taking more than
+    ``limit`` positional parameters."""
+    import ast
+    out = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.FunctionDef) and any(
+                "jit" in ast.unparse(d) for d in node.decorator_list):
+            k = len(node.args.args) + len(node.args.kwonlyargs)
+            if k > limit:
+                out.append((node.name, k))
+    return out
+
+
+def test_no_compiled_function_takes_more_than_twelve_parameters():
+    too_many = []
+    for path in sorted((ROOT / "src" / "iceload").rglob("*.py")):
+        for name, k in _compiled_functions_with_many_parameters(path.read_text(),
+                                                                MAX_KERNEL_PARAMETERS):
+            too_many.append(f"{path.relative_to(ROOT)}:{name} ({k})")
+    assert not too_many, "compiled functions with more than 12 parameters: " + ", ".join(too_many)
+
+
+def test_the_parameter_check_can_fail():
+    args = ", ".join(f"a{i}" for i in range(13))
+    src = f"from numba import njit\n@njit(cache=True, parallel=True)\ndef wide({args}):\n    pass\n"
+    assert _compiled_functions_with_many_parameters(src, 12) == [("wide", 13)]
+    assert _compiled_functions_with_many_parameters(src, 13) == []

@@ -170,6 +170,7 @@ def test_demo_sheet_mesh_matches_the_sph_lattice():
 
 def test_node_gather_equals_a_scatter_over_live_elements():
     from iceload.fem.loops import node_pass
+    from iceload.records import Adjacency, ElementFieldsIn, NodeFieldsOut
     mesh, x = distorted_mesh(n=(4, 3, 2), seed=13)
     ne, nn = mesh.num_elements, mesh.num_nodes
     rng = np.random.default_rng(4)
@@ -181,9 +182,10 @@ def test_node_gather_equals_a_scatter_over_live_elements():
     node_stress = np.zeros((nn, 3, 3))
     dead = np.zeros(nn, dtype=np.uint8)
     crushed = np.zeros(nn, dtype=np.uint8)
-    node_pass(mesh.node_offsets, mesh.node_elements, mesh.node_corners, fe, failed,
-              np.zeros(ne, dtype=np.uint8), mass, stress, np.zeros(ne), np.ones(ne), acc,
-              node_stress, np.zeros(nn), np.zeros(nn), dead, crushed)
+    node_pass(Adjacency(mesh.node_offsets, mesh.node_elements, mesh.node_corners),
+              ElementFieldsIn(fe, failed, np.zeros(ne, dtype=np.uint8), stress, np.zeros(ne),
+                              np.ones(ne)),
+              mass, acc, NodeFieldsOut(node_stress, np.zeros(nn), np.zeros(nn), dead, crushed))
     live = failed == 0
     ref = np.zeros((nn, 3))
     np.add.at(ref, mesh.conn[live].ravel(), fe[live].reshape(-1, 3))
@@ -200,6 +202,8 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     import numba
     from iceload.constitutive.failure import KEEP
     from iceload.fem.loops import SCRATCH_STRIDE, element_pass
+    from iceload.records import (ElementControl, ElementOut, Elements, ElementScratch, Erosion,
+                                 IceFields, Law, Work)
     from iceload.constitutive.materials import IceMaterial
     case = load_case("demo", {"ice.material.yield_stress": 1e12,
                               "ice.failure.max_principal_stress": 1e30,
@@ -217,10 +221,12 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     L = scratch(3, 3)
     hg, bulk = z3(), z3()
     vol0 = np.full(ne, DX ** 3)
-    element_pass(x, v, mesh.conn, failed.copy(), failed, stress, z3(), z3(2), z3(), z3(), z3(),
-                 failed.copy(), failed.copy(), vol0, 900.0, mat.pack(), KEEP, 0.2 * DX, 1e-5,
-                 0.1, 1.5, 0.06, scratch(8, 3), scratch(8, 3), scratch(8, 3),
-                 L, z3(), z3(), z3(), fe, hg, bulk)
+    element_pass(x, v, Elements(mesh.conn, vol0, 900.0),
+                 IceFields(stress, z3(), z3(2), failed, failed.copy()),
+                 Law(mat.pack(), KEEP), Work(z3(), z3(), z3()),
+                 Erosion(failed.copy(), failed.copy(), 0.2 * DX), ElementControl(0.1, 1.5, 0.06),
+                 1e-5, ElementScratch(scratch(8, 3), scratch(8, 3), scratch(8, 3), L),
+                 ElementOut(z3(), z3(), z3(), fe, hg, bulk))
     L = L[~np.isnan(L).any(axis=(1, 2))]      # the threads that took elements
     assert len(L) >= 1
     np.testing.assert_allclose(L, np.broadcast_to(A, L.shape), atol=1e-16)

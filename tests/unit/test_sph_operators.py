@@ -419,6 +419,7 @@ def test_integer_power_of_the_artificial_stress_matches_pow():
 def _stabilization(seed, linear):
     """The crushed ice's zero-energy control (sph.loops.stabilization_pass) on a perturbed
     cloud: random weights, random (or linear) velocities and a random L."""
+    from iceload.records import Kernel, Pairs, Particles, Stabilization
     from iceload.sph.loops import stabilization_pass
     rng = np.random.default_rng(seed)
     dx, h = 0.1, 0.12
@@ -439,8 +440,9 @@ def _stabilization(seed, linear):
         L = rng.normal(size=(n, 3, 3))
     weight = (rng.uniform(size=n) < 0.4).astype(float)
     T, a, p = np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros(n)
-    stabilization_pass(x, v, mass, vol, L, h, CUBIC, 3, offsets, indices, pair_n,
-                       np.zeros(n, dtype=np.uint8), weight, 1.0e6, T, a, p)
+    pts = Particles(x, v, mass, mass / vol, vol, np.zeros(n, dtype=np.uint8))
+    stabilization_pass(pts, L, Pairs(offsets, indices, pair_n), Kernel(h, CUBIC, 3), weight,
+                       1.0e6, Stabilization(T, a, p))
     return mass, v, L, weight, T, a, p
 
 

@@ -80,6 +80,10 @@ class CaseSection(_Section):
 # entry's cfl_max); above CFL_TESTED a warning
 CFL_MAX = max(m.cfl_max for m in METHODS.values())
 CFL_TESTED = 0.5
+# particles through the ice thickness below which the crushing peak is not converged with
+# the spacing (docs/resolution: the smooth column, symmetric, 2 s: peak 3.70 / 3.15 / 2.83 MN
+# at 2 / 3 / 4 particles, the load's fluctuation twice as large at 2 as at 3 or 4)
+PEAK_LAYERS = 3
 
 
 class TimeSection(_Section):
@@ -416,6 +420,13 @@ class CaseConfig(_Section):
             out.append(f"time.cfl = {self.time.cfl:g} is above {CFL_TESTED:g}, the largest "
                        "step factor verified to keep the energy balance within 0.1 %: watch "
                        "the energy_balance_error")
+        layers = self.ice.thickness / self.ice.spacing
+        if self.case.dimension == 3 and layers < PEAK_LAYERS - 0.05:     # 0.167 m: 2.99
+            out.append(f"ice.spacing = {self.ice.spacing:g} puts {layers:.3g} particles through "
+                       f"the {self.ice.thickness:g} m ice: below {PEAK_LAYERS} the crushing "
+                       "peak is not resolution-converged (the smooth column's at 2 particles "
+                       "is 31 % above the one at 4, its steady mean within 7 %; "
+                       "docs/resolution): read the steady mean, or refine for the peak")
         return out
 
     # convenience -----------------------------------------------------------------

@@ -54,29 +54,38 @@ def _contract(s, L):
     return acc
 
 
-@njit(cache=True, inline="always")
-def advance_particle_stress(i, sigma, L, dt, vol, eps_p, crush, failed, mat, mode, e_int,
-                            e_plastic, e_crush, newly_failed):
-    """update_ice_stress for particle i with its bookkeeping: stress work
-    e_int += dt V (sigma_old + sigma_new)/2 : L, plastic work e_plastic += V sigma_y d eps_p
-    (mid-increment yield stress), crushed-layer work e_crush += V sigma : d eps_p (crushed
-    mode), plastic strain, the crushed state ``crush`` (N, 2: [i, 0] the equivalent plastic
-    strain since failure, [i, 1] the volumetric strain int tr(D) dt, kept for every particle)
-    and the failure flags. Returns tr(D)."""
-    s = sigma[i]
+@njit(cache=True)   # not inline="always": see the note below
+def advance_particle_stress(i, ice, L, dt, vol, law, work):
+    """update_ice_stress for particle i of ``ice`` (records.IceFields) with its bookkeeping in
+    ``work`` (records.Work): stress work += dt V (sigma_old + sigma_new)/2 : L, plastic work
+    += V sigma_y d eps_p (mid-increment yield stress), crushed-layer work += V sigma : d eps_p
+    (crushed mode), plastic strain, the crushed state ``ice.crush`` (N, 2: [i, 0] the
+    equivalent plastic strain since failure, [i, 1] the volumetric strain int tr(D) dt, kept
+    for every particle) and the failure flags. ``law`` (records.Law): material table and
+    failed-particle mode. Returns tr(D).
+
+    It is called inside the passes' ``prange`` loops and writes through the records' fields.
+    Numba's parallel transform drops such writes when they are visible to it (numba issues
+    5872, 7135: a store into an array reached through a namedtuple inside a prange body, or
+    inside a function inlined into it at Numba's level, is lost); a compiled call keeps them.
+    """
+    mat = law.table
+    eps_p = ice.eps_p
+    crush = ice.crush
+    s = ice.sigma[i]
     work0 = _contract(s, L)
     y0 = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
     crush[i, 1] += dt * (L[0, 0] + L[1, 1] + L[2, 2])
     deps, dk, dw, trd, newly = update_ice_stress(s, L, dt, eps_p[i], crush[i, 0], crush[i, 1],
-                                                 failed[i] != 0, mat, mode)
-    e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
+                                                 ice.failed[i] != 0, mat, law.mode)
+    work.stress[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
     if deps > 0.0:
         eps_p[i] += deps
-        e_plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
+        work.plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
     if dk > 0.0:
         crush[i, 0] += dk
-        e_crush[i] += vol * dw
+        work.crushed[i] += vol * dw
     if newly:
-        failed[i] = 1
-        newly_failed[i] = 1
+        ice.failed[i] = 1
+        ice.newly_failed[i] = 1
     return trd

@@ -15,6 +15,7 @@ from numba import njit, prange
 
 from ..geometry.cylinder import cylinder_sdf
 from ..geometry.sdf import nearest_face, sample
+from ..records import Surface
 from .penalty import penalty_force
 
 ANALYTIC = 0
@@ -22,14 +23,26 @@ GRID = 1
 
 
 @njit(cache=True, parallel=True)
-def contact_pass(x, v, mass, ignore, kind, radius, dim, origin, h, dist, grad, face,
-                 motion, k, zeta, mu_s, mu_d, r_c, dt, force, point, face_out):
-    """force[i] = contact force on particle i (N); point[i] = its surface point (m);
-    face_out[i] = index of the structure face it touches (-1 if none).
+def contact_pass(x, v, mass, ignore, surface, law, dt, out):
+    """out.force[i] = contact force on particle i (N); out.point[i] = its surface point (m);
+    out.face[i] = index of the structure face it touches (-1 if none).
 
-    motion = (ux, uy, rz, vx, vy, wz) of the structure's axis at the waterline.
+    Records (records.py): surface Surface (its motion = (ux, uy, rz, vx, vy, wz) of the
+    structure's axis at the waterline), law Penalty, out ContactOut.
     ``ignore[i]`` excludes a particle (failed particles when failed_contact is off).
     """
+    kind = surface.kind
+    radius = surface.radius
+    dim = surface.dim
+    motion = surface.motion
+    origin = surface.origin
+    h = surface.spacing
+    dist = surface.distance
+    grad = surface.gradient
+    face = surface.face
+    force = out.force
+    point = out.point
+    face_out = out.face
     n = x.shape[0]
     ux, uy, rz, sx, sy, wz = motion[0], motion[1], motion[2], motion[3], motion[4], motion[5]
     c = math.cos(rz)
@@ -52,7 +65,7 @@ def contact_pass(x, v, mass, ignore, kind, radius, dim, origin, h, dist, grad, f
             d, m0, m1, m2 = cylinder_sdf(q0, q1, q2, radius, dim)
         else:
             d, m0, m1, m2, f = sample(origin, h, dist, grad, face, q0, q1, q2)
-        if d >= r_c:
+        if d >= law.distance:
             continue
         if kind == ANALYTIC and face.size > 0:
             f = nearest_face(origin, h, face, q0, q1, q2)
@@ -62,8 +75,7 @@ def contact_pass(x, v, mass, ignore, kind, radius, dim, origin, h, dist, grad, f
         # velocity of the surface at the particle: axis translation + twist
         w0 = v[i, 0] - (sx - wz * y1)
         w1 = v[i, 1] - (sy + wz * y0)
-        f0, f1, f2 = penalty_force(d, n0, n1, n2, w0, w1, v[i, 2], mass[i], k, zeta, mu_s,
-                                   mu_d, r_c, dt)
+        f0, f1, f2 = penalty_force(d, n0, n1, n2, w0, w1, v[i, 2], mass[i], law, dt)
         force[i, 0] = f0
         force[i, 1] = f1
         force[i, 2] = f2
@@ -123,10 +135,10 @@ def accumulate_panels(force, point, face_of, origin, size, dt, panel_impulse):
 
 
 def signed_distances(structure, position):
-    """Signed distance of each point to the structure's surface (m), in its current pose."""
+    """Signed distance of each point to the structure's surface (m), in its undeformed pose."""
     d = np.empty(position.shape[0])
-    _distances(np.ascontiguousarray(position), structure.kind, structure.radius,
-               structure.dim, *sdf_arrays(structure), d)
+    _distances(np.ascontiguousarray(position), surface_record(structure, sdf_arrays(structure)),
+               d)
     return d
 
 
@@ -139,8 +151,22 @@ def sdf_arrays(structure):
     return sdf.origin, sdf.spacing, sdf.distance, sdf.gradient, sdf.face
 
 
+def surface_record(structure, grid) -> Surface:
+    """The structure's records.Surface for the contact pass: its kind, radius, dimension, the
+    grid ``grid`` (sdf_arrays, kept by the solver) and its current axis motion."""
+    return Surface(structure.kind, structure.radius, structure.dim, *grid, structure.motion)
+
+
 @njit(cache=True, parallel=True)
-def _distances(x, kind, radius, dim, origin, h, dist, grad, face, out):
+def _distances(x, surface, out):
+    kind = surface.kind
+    radius = surface.radius
+    dim = surface.dim
+    origin = surface.origin
+    h = surface.spacing
+    dist = surface.distance
+    grad = surface.gradient
+    face = surface.face
     for i in prange(x.shape[0]):
         if kind == ANALYTIC:
             out[i] = cylinder_sdf(x[i, 0], x[i, 1], x[i, 2], radius, dim)[0]

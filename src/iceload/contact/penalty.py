@@ -17,9 +17,15 @@ from numba import njit
 
 
 @njit(cache=True, inline="always")
-def penalty_force(d, n0, n1, n2, v0, v1, v2, m, k, zeta, mu_s, mu_d, r_c, dt):
-    """Force on the particle (f0, f1, f2) for relative velocity v; zero when clear."""
-    delta = r_c - d
+def penalty_force(d, n0, n1, n2, v0, v1, v2, m, law, dt):
+    """Force on the particle (f0, f1, f2) for relative velocity v; zero when clear.
+    ``law`` a records.Penalty (stiffness k, damping zeta, static / dynamic friction mu_s /
+    mu_d, contact distance r_c)."""
+    k = law.stiffness
+    zeta = law.damping
+    mu_s = law.static_friction
+    mu_d = law.friction
+    delta = law.distance - d
     if delta <= 0.0:
         return 0.0, 0.0, 0.0
     vn = v0 * n0 + v1 * n1 + v2 * n2

@@ -1,12 +1,12 @@
 """FEM builder: the case's ice (the SPH lattice, its hole and boundary band) as hexahedra.
 
-``model.builder.build`` is reused unchanged for what SPH and FEM share (material, structure,
-contact stiffness, gravity, the lattice of cell centres with the same hole where it overlaps the
-structure). Then:
+``model.builder.setup`` builds what SPH and FEM share (material, structure, drive, gravity,
+the lattice of cell centres with the same hole where it overlaps the structure), and
+``model.builder.point_model`` makes the Model of the nodes. Here:
 - the lattice cells become 8-node hexahedra (element centres = SPH particle positions);
 - elements with a corner inside the structure are dropped as well (a node must not start
   inside the surface: its penalty force would be huge);
-- the Model is the SPH model with the *nodes* as its points: lumped nodal mass, nodal boundary
+- the Model's points are the *nodes*: lumped nodal mass, nodal boundary
   flag (every node of a band element keeps the drift velocity, so the band elements move
   rigidly like the SPH band), node-to-surface contact with contact distance 0 (the nodes lie
   on the ice surface, where the SPH contact spheres end);
@@ -14,14 +14,13 @@ structure). Then:
 """
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..contact.loops import signed_distances
 from ..errors import CaseError
-from ..model.builder import build
+from ..model.builder import point_model, setup
 from ..model.model import State
 from .loops import volumes
 from .mesh import HexMesh, hex_mesh_from_centres, lumped_mass
@@ -49,16 +48,17 @@ def build_fem(case, centres=None, boundary=None, velocity=None):
     """Return (model, state, control, structure, mesh) for ``case``. Without ``centres`` the
     case's ice sheet lattice is meshed; ``velocity`` (E, 3) per element centre overrides the
     initial drift (nodal velocity = mean over the node's elements)."""
-    sph_model, _, control, structure = build(case, centres, boundary, velocity)
-    centres = sph_model.position0
-    elem_bc = sph_model.boundary
+    s = setup(case, centres, boundary, velocity)
+    control, structure = s.control, s.structure
+    centres = s.centres
+    elem_bc = s.boundary
     elem_v = None
     if velocity is not None:
         elem_v = np.asarray(velocity, dtype=np.float64)
         if elem_v.shape[0] != centres.shape[0]:
             raise CaseError("FEM: per-element initial velocities are not supported when the "
                             "structure removes some of the given element centres")
-    dx = sph_model.spacing
+    dx = case.ice.spacing
     mesh = hex_mesh_from_centres(centres, dx)
     inside = signed_distances(structure, mesh.nodes) < 0.0
     bad = inside[mesh.conn].any(axis=1)
@@ -71,15 +71,14 @@ def build_fem(case, centres=None, boundary=None, velocity=None):
         if elem_v is not None:
             elem_v = elem_v[keep]
         mesh = hex_mesh_from_centres(centres, dx)
-    rho0 = sph_model.density0
+    rho0 = s.material.density
     vol0 = element_volumes(mesh)
     element_mass = rho0 * vol0
     node_mass = lumped_mass(mesh, element_mass)
     node_bc = np.zeros(mesh.num_nodes, dtype=np.uint8)
     node_bc[mesh.conn[elem_bc.astype(bool)].ravel()] = 1
-    model = dataclasses.replace(
-        sph_model, position0=mesh.nodes, mass=node_mass, boundary=node_bc,
-        contact_distance=0.0, dt_length=dx)
+    # the nodes lie on the ice surface, where the SPH contact spheres end: contact distance 0
+    model = point_model(s, mesh.nodes, node_mass, node_bc, contact_distance=0.0, dt_length=dx)
     if elem_v is None:
         v0 = control.band_velocity(0.0)
     else:

@@ -22,6 +22,13 @@ from .elements import (bulk_viscosity, characteristic_length, hex_gradient, hour
 SCRATCH_STRIDE = 8
 
 
+def fem_stress_mode(failed_mode: int) -> int:
+    """The mode element_pass's stress update takes for a case's ``method.failed_particles``:
+    CRUSHED stays crushed (a failed element goes on as crushed ice); any other mode is KEEP
+    (the stress update only flags the failure; the element pass erodes the element)."""
+    return CRUSHED if failed_mode == CRUSHED else KEEP
+
+
 @njit(cache=True, inline="always")
 def _erode(e, fe, stress, length):
     """Element e leaves the assembly: no nodal force, no stress, no time-step limit."""
@@ -44,24 +51,47 @@ def _too_distorted(V, V0, le, min_length):
 
 
 @njit(cache=True, parallel=True)
-def element_pass(x, v, conn, eroded, failed, stress, eps_p, crush, e_int, e_plastic, e_crush,
-                 newly_failed, newly_eroded, vol0, rho0, mat, mode, min_length, dt, q_hg, q1,
-                 q2, xe, ve, b, L, vol, density, length, fe, hg_power, bulk_power):
+def element_pass(x, v, mesh, ice, law, work, erosion, ctrl, dt, scratch, out):
     """For every live element: uniform gradient, velocity gradient, stress update (Jaumann,
     J2, failure check - constitutive.ice), bulk viscosity, nodal forces fe[e] (8, 3) with
     hourglass control, characteristic length.
-    ``mode`` CRUSHED: a failed element goes on as crushed ice (constitutive/crushed.py) and is
-    eroded only when too distorted (_too_distorted); any other mode: an element that fails in
+    Records (records.py): x, v the node positions and velocities (N, 3); mesh Elements;
+    ice IceFields per element (updated); law Law; work Work per element; erosion Erosion
+    (updated); ctrl ElementControl; scratch ElementScratch; out ElementOut.
+    ``law.mode`` (the caller's fem_stress_mode) CRUSHED: a failed element goes on as crushed
+    ice (constitutive/crushed.py) and is eroded only when too distorted (_too_distorted); any other mode: an element that fails in
     this step is eroded at once (the study's FEM with erosion). Eroding sets fe[e] = 0, stress
     zero, ``eroded`` and ``newly_eroded`` (its stress work stays booked); eroded elements
     contribute nothing. An inverted element (V <= 0) is eroded in every mode.
     xe, ve, b (T, 8, 3) and L (T, 3, 3), T = SCRATCH_STRIDE x numba's thread count, are one
     element's scratch per thread (row SCRATCH_STRIDE x get_thread_id()): nothing in them
     outlives the element."""
+    conn = mesh.conn
+    vol0 = mesh.vol0
+    rho0 = mesh.rho0
+    stress = ice.sigma
+    failed = ice.failed
+    newly_failed = ice.newly_failed
+    eroded = erosion.eroded
+    newly_eroded = erosion.newly_eroded
+    min_length = erosion.min_length
+    q_hg = ctrl.q_hg
+    q1 = ctrl.q1
+    q2 = ctrl.q2
+    xe = scratch.xe
+    ve = scratch.ve
+    b = scratch.b
+    L = scratch.L
+    vol = out.vol
+    density = out.density
+    length = out.length
+    fe = out.fe
+    hg_power = out.hg_power
+    bulk_power = out.bulk_power
     ne = conn.shape[0]
+    mat = law.table
     c = mat[MAT_C]
-    crushed = mode == CRUSHED
-    law = CRUSHED if crushed else KEEP
+    crushed = law.mode == CRUSHED
     for e in prange(ne):
         newly_failed[e] = 0
         newly_eroded[e] = 0
@@ -100,8 +130,7 @@ def element_pass(x, v, conn, eroded, failed, stress, eps_p, crush, e_int, e_plas
         rho = rho0 * vol0[e] / V
         density[e] = rho
         velocity_gradient(ve[t], b[t], V, L[t])
-        trd = advance_particle_stress(e, stress, L[t], dt, V, eps_p, crush, failed, mat, law,
-                                      e_int, e_plastic, e_crush, newly_failed)
+        trd = advance_particle_stress(e, ice, L[t], dt, V, law, work)
         if newly_failed[e] and not crushed:
             eroded[e] = 1
             newly_eroded[e] = 1
@@ -116,12 +145,26 @@ def element_pass(x, v, conn, eroded, failed, stress, eps_p, crush, e_int, e_plas
 
 
 @njit(cache=True, parallel=True)
-def node_pass(offsets, elem, corner, fe, eroded, failed, mass, stress, eps_p, density, acc,
-              node_stress, node_eps, node_density, node_dead, node_crushed):
+def node_pass(adj, elems, mass, acc, out):
     """Gather: acc[n] = sum of fe[e, corner] over the node's live elements / m_n; nodal
     averages of the live elements' stress, plastic strain and density (for output);
     node_dead[n] = 1 when no live element is left (the node leaves the contact);
-    node_crushed[n] = 1 when every live element of the node has failed (crushed ice)."""
+    node_crushed[n] = 1 when every live element of the node has failed (crushed ice).
+    Records: adj Adjacency, elems ElementFieldsIn, out NodeFieldsOut."""
+    offsets = adj.offsets
+    elem = adj.elem
+    corner = adj.corner
+    fe = elems.fe
+    eroded = elems.eroded
+    failed = elems.failed
+    stress = elems.stress
+    eps_p = elems.eps_p
+    density = elems.density
+    node_stress = out.stress
+    node_eps = out.eps
+    node_density = out.density
+    node_dead = out.dead
+    node_crushed = out.crushed
     nn = offsets.shape[0] - 1
     for n in prange(nn):
         f0 = 0.0

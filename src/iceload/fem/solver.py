@@ -33,9 +33,12 @@ from ..io.csv import FEM_ENERGY_COLUMNS
 from ..io.vtk import von_mises_field
 from ..motion.integrator import drift
 from ..motion.points import PointKinematics
+from ..records import (Adjacency, ElementControl, ElementFieldsIn, ElementOut, Elements,
+                       ElementScratch, Erosion, IceFields, Law, NodeFieldsOut, Work)
 from ..structure.structure import record_structure_loads
 from .builder import build_fem
-from .loops import SCRATCH_STRIDE, element_pass, min_live, node_pass, remove_eroded_mass
+from .loops import (SCRATCH_STRIDE, element_pass, fem_stress_mode, min_live, node_pass,
+                    remove_eroded_mass)
 
 
 class _NoNeighbors:
@@ -115,14 +118,17 @@ class FEMSolver(PointKinematics):
         mesh = self.mesh
         ex = state.own
         eroded = ex.eroded
-        element_pass(state.position, state.velocity, mesh.conn, eroded, ex.failed,
-                     ex.stress, ex.plastic_strain, ex.crush,
-                     ex.stress_work, ex.plastic_work, ex.crushed_work,
-                     self.newly_failed, self.newly_eroded, ex.volume0, m.density0,
-                     m.material_table, m.failed_mode, self.erosion_min_length, dt,
-                     self.hourglass, m.viscosity_beta, m.viscosity_alpha, self._xe, self._ve,
-                     self.b, self.L, self.volume, ex.density, self.length, self.fe,
-                     self.hg_power, self.bulk_power)
+        element_pass(state.position, state.velocity,
+                     Elements(mesh.conn, ex.volume0, m.density0),
+                     IceFields(ex.stress, ex.plastic_strain, ex.crush, ex.failed,
+                               self.newly_failed),
+                     Law(m.material_table, fem_stress_mode(m.failed_mode)),
+                     Work(ex.stress_work, ex.plastic_work, ex.crushed_work),
+                     Erosion(eroded, self.newly_eroded, self.erosion_min_length),
+                     ElementControl(self.hourglass, m.viscosity_beta, m.viscosity_alpha), dt,
+                     ElementScratch(self._xe, self._ve, self.b, self.L),
+                     ElementOut(self.volume, ex.density, self.length, self.fe, self.hg_power,
+                                self.bulk_power))
         hg = dt * float(self.hg_power.sum())
         bulk = dt * float(self.bulk_power.sum())
         self.hourglass_energy += hg
@@ -139,10 +145,12 @@ class FEMSolver(PointKinematics):
                                             state.velocity, m.mass, self._floor)
                 self.removed_mass += dm
                 self.eroded_kinetic += de
-        node_pass(mesh.node_offsets, mesh.node_elements, mesh.node_corners, self.fe, eroded,
-                  ex.failed, m.mass, ex.stress, ex.plastic_strain,
-                  ex.density, state.acceleration, state.stress, state.plastic_strain,
-                  state.density, state.failed, self.node_crushed)
+        node_pass(Adjacency(mesh.node_offsets, mesh.node_elements, mesh.node_corners),
+                  ElementFieldsIn(self.fe, eroded, ex.failed, ex.stress, ex.plastic_strain,
+                                  ex.density),
+                  m.mass, state.acceleration,
+                  NodeFieldsOut(state.stress, state.plastic_strain, state.density,
+                                state.failed, self.node_crushed))
         ml = min_live(self.length)
         if np.isfinite(ml) and ml > 0.0:
             self._min_length = ml

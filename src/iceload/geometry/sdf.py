@@ -17,6 +17,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import CaseError
+from ..records import DistanceOut, Grid, Triangles
 from ..system import physical_memory
 
 # distance, gradient, face and the per-component temporaries: bytes per grid node
@@ -129,10 +130,20 @@ def _feature_normal(t, feature, fn, en, vn):
 
 
 @njit(cache=True)
-def _narrow_band(tri, fn, en, vn, origin, h, dims, band, d2best, dist, grad, face, face0,
-                 with_distance):
+def _narrow_band(tris, grid, band, d2best, out, face0, with_distance):
     """Every node within ``band`` of a triangle: the closest one's index (face0 + t) into
-    ``face``, and if ``with_distance`` its signed distance and unit gradient."""
+    ``out.face``, and if ``with_distance`` its signed distance and unit gradient (records:
+    tris Triangles, grid Grid, out DistanceOut; d2best the squared distance found so far)."""
+    tri = tris.tri
+    fn = tris.face_normal
+    en = tris.edge_normal
+    vn = tris.vertex_normal
+    origin = grid.origin
+    h = grid.spacing
+    dims = grid.dims
+    dist = out.distance
+    grad = out.gradient
+    face = out.face
     band2 = band * band
     for t in range(tri.shape[0]):
         T = tri[t]
@@ -236,8 +247,9 @@ def build_sdf(components, lo, hi, spacing, band, face_only=False) -> SDFGrid:
             d = np.zeros(shape)
             g = np.zeros(shape + (3,))
             fi = np.full(shape, -1, dtype=np.int32)
-        _narrow_band(np.ascontiguousarray(v[f]), fn, en, vn, lo, spacing, dims, band, d2, d, g,
-                     fi, face0, not face_only)
+        _narrow_band(Triangles(np.ascontiguousarray(v[f]), fn, en, vn),
+                     Grid(lo, float(spacing), dims), band, d2, DistanceOut(d, g, fi), face0,
+                     not face_only)
         if not face_only:
             _fill_far(d2, d, band)
         del d2

@@ -1,5 +1,9 @@
-"""Builder: validated CaseConfig (+ optional particle set) -> Model, initial State, Control."""
+"""Builder: validated CaseConfig (+ optional particle set) -> Setup (what every method shares),
+then the SPH methods' Model, initial State and Control (FEM builds its own from the Setup:
+fem/builder.py)."""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,12 +42,31 @@ def ice_sheet_particles(case: CaseConfig, geometry=None):
     return lat.position, lat.boundary
 
 
-def build(case: CaseConfig, position: np.ndarray | None = None,
-          boundary: np.ndarray | None = None, velocity: np.ndarray | None = None):
-    """Return (model, state, control, structure). Without ``position`` the case's ice sheet
-    is sampled; ``velocity`` (N,3) overrides the initial drift velocity (verification cases).
-    Particles within the contact distance of the structure are removed (a mesh placed
-    inside the ice field cuts its hole)."""
+@dataclass
+class Setup:
+    """What every method builds alike from a case, before it has points of its own: the ice's
+    lattice cells (centres clear of the structure, the drive band), the structure, the
+    material, the drive and the domain. SPH puts a particle on each centre (``build``); FEM
+    makes each cell a hexahedron (fem/builder.build_fem)."""
+    case: CaseConfig
+    dim: int
+    centres: np.ndarray          # (N, 3) lattice cell centres (m)
+    boundary: np.ndarray         # (N,) uint8: the cell is in the drive band
+    velocity: np.ndarray | None  # (N, 3) initial velocities given by the caller, or None
+    structure: object            # structure.structure.StructureModel
+    material: IceMaterial
+    control: Control
+    gravity: np.ndarray          # (3,) m/s^2
+    bounds: np.ndarray           # (2, 3) box outside which a point has escaped
+    removed: int                 # lattice cells removed inside the structure
+
+
+def setup(case: CaseConfig, position: np.ndarray | None = None,
+          boundary: np.ndarray | None = None, velocity: np.ndarray | None = None) -> Setup:
+    """The case's Setup. Without ``position`` the case's ice sheet is sampled; ``velocity``
+    (N,3) overrides the initial drift velocity (verification cases). Cells whose centre is
+    within the contact distance of the structure are removed (a mesh placed inside the ice
+    field cuts its hole)."""
     dim = case.case.dimension
     geometry = build_structure(case.structure) if dim == 3 else None
     if geometry is not None and case.structure.shape.value == "mesh":
@@ -69,14 +92,8 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
             velocity = velocity[keep]
     if position.shape[0] == 0:
         raise CaseError("no ice particle lies outside the structure")
-    n = position.shape[0]
-    dx = case.ice.spacing
     mat = IceMaterial.from_config(case.ice.material, case.ice.failure, case.ice.crushed,
                                   case.ice.spacing)
-    kind = kernel_code(case.method.kernel)
-    h = case.smoothing_length
-    support = support_factor(kind) * h
-    cell_volume = dx ** dim
     g = case.environment.gravity
     gravity = np.array([0.0, -g, 0.0]) if dim == 2 else np.array([0.0, 0.0, -g])
     lo = position.min(axis=0)
@@ -89,14 +106,35 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
         # down as free fall goes within the run, so that falling ice is not taken for a
         # particle flung out by a blow-up (a 2 s run without it stopped at 1.64 s)
         lo[dim - 1] -= 0.5 * g * case.time.end ** 2
-    model = Model(
-        dim=dim, kernel=kind, h=h, support=support, dt_length=0.5 * support, spacing=dx,
-        position0=position, mass=np.full(n, mat.density * cell_volume),
-        density0=mat.density, boundary=np.ascontiguousarray(boundary, dtype=np.uint8),
-        material=mat, material_table=mat.pack(),
+    drift = np.array(case.ice.drift_velocity, dtype=np.float64)
+    if dim == 2:
+        drift = np.array([drift[0], drift[2], 0.0])
+    control = Control(drift_velocity=drift, ramp=case.time.ramp)
+    return Setup(case=case, dim=dim, centres=position,
+                 boundary=np.ascontiguousarray(boundary, dtype=np.uint8), velocity=velocity,
+                 structure=structure, material=mat, control=control, gravity=gravity,
+                 bounds=np.stack([lo, hi]), removed=removed)
+
+
+def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.ndarray,
+                contact_distance: float, dt_length: float) -> Model:
+    """The Model of a method's points (SPH particles or FEM nodes) on the Setup ``s``: the
+    points, their masses, drive flags, contact distance and CFL length are the method's; the
+    rest (material, environment, contact law, kernel and viscosity settings) is the case's."""
+    case = s.case
+    dim = s.dim
+    dx = case.ice.spacing
+    kind = kernel_code(case.method.kernel)
+    h = case.smoothing_length
+    return Model(
+        dim=dim, kernel=kind, h=h, support=support_factor(kind) * h, dt_length=dt_length,
+        spacing=dx, position0=np.ascontiguousarray(position0, dtype=np.float64),
+        mass=np.ascontiguousarray(mass, dtype=np.float64), density0=s.material.density,
+        boundary=np.ascontiguousarray(boundary, dtype=np.uint8),
+        material=s.material, material_table=s.material.pack(),
         failed_mode=failed_mode_code(case.method.failed_particles),
         failed_contact=case.method.failed_contact,
-        gravity=gravity, water=case.environment.water,
+        gravity=s.gravity, water=case.environment.water,
         water_density=case.environment.water_density,
         column_radius=0.5 * case.structure.diameter,
         base_point=np.array([0.0, 0.0, case.structure.base_z]),
@@ -104,7 +142,7 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
                                             case.ice.material.youngs_modulus, dx)
         * (1.0 if dim == 3 else 1.0 / dx),
         contact_damping=case.contact.damping,
-        contact_distance=case.contact.thickness * dx,
+        contact_distance=contact_distance,
         friction=case.structure.friction,
         static_friction=case.static_friction,
         viscosity_alpha=case.method.viscosity_alpha,
@@ -112,16 +150,23 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
         artificial_stress=case.method.artificial_stress,
         artificial_stress_exponent=case.method.artificial_stress_exponent,
         w_spacing=kernel_w(dx, h, kind, dim),
-        bounds=np.stack([lo, hi]),
-        removed_at_start=removed,
+        bounds=s.bounds,
+        removed_at_start=s.removed,
     )
-    drift = np.array(case.ice.drift_velocity, dtype=np.float64)
-    if dim == 2:
-        drift = np.array([drift[0], drift[2], 0.0])
-    control = Control(drift_velocity=drift, ramp=case.time.ramp)
-    v0 = control.band_velocity(0.0) if velocity is None else velocity
+
+
+def build(case: CaseConfig, position: np.ndarray | None = None,
+          boundary: np.ndarray | None = None, velocity: np.ndarray | None = None):
+    """Return (model, state, control, structure) of the SPH methods: a particle on every cell
+    centre of the Setup (``setup``: the same arguments), of the cell's mass."""
+    s = setup(case, position, boundary, velocity)
+    support = support_factor(kernel_code(case.method.kernel)) * case.smoothing_length
+    n = s.centres.shape[0]
+    model = point_model(s, s.centres, np.full(n, s.material.density * case.ice.spacing ** s.dim),
+                        s.boundary, case.contact.thickness * case.ice.spacing, 0.5 * support)
+    v0 = s.control.band_velocity(0.0) if s.velocity is None else s.velocity
     state = State.initial(model, v0)
-    return model, state, control, structure
+    return model, state, s.control, s.structure
 
 
 MAX_OVERLAP = 0.5     # a structure that would take more than this share of the ice is misplaced

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constitutive.materials import IceMaterial
+from ..records import IceFields, Work
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,15 @@ class State:
     # the method's own per-point fields, a dataclass the method allocates (TL's TLFields,
     # MLS's MLSFields, FEM's ElementFields); None for the symmetric formulation
     own: object = None
+
+    def ice_fields(self) -> IceFields:
+        """The stress state as the passes take it (records.IceFields, the state's arrays)."""
+        return IceFields(self.stress, self.plastic_strain, self.crush, self.failed,
+                         self.newly_failed)
+
+    def work_record(self) -> Work:
+        """The cumulative works as the passes take them (records.Work, the state's arrays)."""
+        return Work(self.stress_work, self.plastic_work, self.crushed_work)
 
     @classmethod
     def initial(cls, model: Model, velocity: np.ndarray, sph: bool = True) -> "State":

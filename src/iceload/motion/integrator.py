@@ -21,10 +21,17 @@ def _submerged_fraction(z, dx):
 
 
 @njit(cache=True, parallel=True)
-def kick(v, x, acc_int, f_contact, mass, boundary, drift, gravity, water, water_density,
-         cell_volume, dx, half_dt, power_after, p_ext, p_contact):
-    """v += half_dt * a; per-particle external and contact power with the half-step velocity
-    (after the kick when ``power_after``, before it otherwise)."""
+def kick(v, x, acc_int, f_contact, mass, boundary, drift, env, half_dt, power_after, power):
+    """v += half_dt * a; per-particle external and contact power (power: records.Power) with
+    the half-step velocity (after the kick when ``power_after``, before it otherwise).
+    ``drift`` (3,) the band's prescribed velocity; env a records.Environment."""
+    gravity = env.gravity
+    water = env.water
+    water_density = env.water_density
+    cell_volume = env.cell_volume
+    dx = env.dx
+    p_ext = power.external
+    p_contact = power.contact
     n = v.shape[0]
     for i in prange(n):
         m = mass[i]

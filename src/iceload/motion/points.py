@@ -7,7 +7,8 @@ sdf_arrays), ``p_ext``, ``p_contact`` (per-point work arrays), ``work_external``
 """
 from __future__ import annotations
 
-from ..contact.loops import contact_pass
+from ..contact.loops import contact_pass, surface_record
+from ..records import ContactOut, Environment, Penalty, Power
 from .integrator import kick
 
 
@@ -16,16 +17,18 @@ class PointKinematics:
         """Penalty contact and friction of every point not flagged in ``ignore``."""
         m = self.model
         s = self.structure
-        contact_pass(state.position, state.velocity, m.mass, ignore, s.kind, s.radius, m.dim,
-                     *self._grid, s.motion, m.contact_stiffness, m.contact_damping,
-                     m.static_friction, m.friction, m.contact_distance, dt,
-                     state.contact_force, state.contact_point, state.contact_face)
+        contact_pass(state.position, state.velocity, m.mass, ignore,
+                     surface_record(s, self._grid),
+                     Penalty(m.contact_stiffness, m.contact_damping, m.static_friction,
+                             m.friction, m.contact_distance), dt,
+                     ContactOut(state.contact_force, state.contact_point, state.contact_face))
 
     def _kick(self, state, band_velocity, half_dt, after):
         """Half kick; the band gets ``band_velocity`` (control.band_velocity at mid-step)."""
         m = self.model
         kick(state.velocity, state.position, state.acceleration, state.contact_force, m.mass,
-             m.boundary, band_velocity, m.gravity, m.water, m.water_density,
-             m.spacing ** m.dim, m.spacing, half_dt, after, self.p_ext, self.p_contact)
+             m.boundary, band_velocity,
+             Environment(m.gravity, m.water, m.water_density, m.spacing ** m.dim, m.spacing),
+             half_dt, after, Power(self.p_ext, self.p_contact))
         self.work_external += half_dt * self.p_ext.sum()
         self.work_contact += half_dt * self.p_contact.sum()

@@ -34,20 +34,33 @@ CRUSHED_ETA2 = 0.25
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, pair_j, pair_n, skip,
-                            sigma, eps_p, crush, failed, mat, mode, dt,
-                            C_out, L_out, e_int, e_plastic, e_crush, newly_failed):
+def deformation_stress_pass(pts, pairs, kern, ice, law, dt, out, work):
     """Per particle: correction matrix, velocity gradient, density, stress update, failure.
+
+    Records (records.py): pts Particles, pairs Pairs, kern Kernel, ice IceFields (updated),
+    law Law, out Gradients (C_i, L_i), work Work (accumulated).
 
     M_i = sum_j V_j (x_j - x_i) (x) grad_i W_ij, C_i = M_i^{-T} (physics/gradient.py),
     L_i = sum_j V_j (v_j - v_i) (x) C_i grad_i W_ij,
     sigma_i from constitutive/ice.update_ice_stress. Accumulates the stress work
-    V_i sigma:D dt in e_int, the plastic work in e_plastic and the crushed-layer work in
-    e_crush (J); crush the crushed state (constitutive/crushed.py). The density is advanced
-    afterwards, in corrected_stress_pass, so that every particle here reads start-of-step
-    volumes ``vol`` = m / rho (no dependence on the order of the threads). The sums run over
-    the support list (pair_j, pair_n: sph/support.py).
+    V_i sigma:D dt in work.stress, the plastic work in work.plastic and the crushed-layer work
+    in work.crushed (J); ice.crush the crushed state (constitutive/crushed.py). The density is
+    advanced afterwards, in corrected_stress_pass, so that every particle here reads
+    start-of-step volumes ``pts.vol`` = m / rho (no dependence on the order of the threads).
+    The sums run over the support list (pairs: sph/support.py).
     """
+    x = pts.x
+    v = pts.v
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    C_out = out.correction
+    L_out = out.velocity_gradient
     n = x.shape[0]
     inv_h, cg, _, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
@@ -101,13 +114,11 @@ def deformation_stress_pass(x, v, mass, vol, h, kind, dim, offsets, pair_j, pair
             L[0, b] = l00 * C[b, 0] + l01 * C[b, 1] + l02 * C[b, 2]
             L[1, b] = l10 * C[b, 0] + l11 * C[b, 1] + l12 * C[b, 2]
             L[2, b] = l20 * C[b, 0] + l21 * C[b, 1] + l22 * C[b, 2]
-        advance_particle_stress(i, sigma, L, dt, vol[i], eps_p, crush, failed, mat, mode,
-                                e_int, e_plastic, e_crush, newly_failed)
+        advance_particle_stress(i, ice, L, dt, vol[i], law, work)
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def stabilization_pass(x, v, mass, vol, L, h, kind, dim, offsets, pair_j, pair_n, skip,
-                       weight, coef, T_out, a_out, power):
+def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
     """Zero-energy-mode control of the crushed (failed) ice, the MLS formulation's rate form
     (sph/mls_loops.mls_stabilization_pass) on the symmetric formulation's L, x_ij = x_j - x_i:
 
@@ -117,11 +128,26 @@ def stabilization_pass(x, v, mass, vol, L, h, kind, dim, offsets, pair_j, pair_n
     w the per-particle ``weight`` (1 for crushed particles, 0 for intact ones, so that intact
     ice keeps the plain formulation). The force is minus the gradient of the dissipation
     function Phi = 1/4 sum_ij eta_ij |delta_ij|^2: its pair part f_i = sum_j eta_ij delta_ij
-    (a_out = f_i / m_i, m/s^2) and T_i = sum_j eta_ij delta_ij (x) x_ij (T_out, N m), which the momentum pass
+    (out.force = f_i / m_i, m/s^2) and T_i = sum_j eta_ij delta_ij (x) x_ij (T_out, N m), which the momentum pass
     carries as the stress sigma_i - T_i / (2 V_i) (the adjoint of L, as V_i sigma_i is);
     power_i = 1/2 sum_j eta_ij |delta_ij|^2 >= 0 (W) is its dissipation. Zero for every linear
     velocity field; linear and angular momentum are conserved. A particle with no weight in
-    its support is left at zero (the first inner loop finds out, the second is the sum)."""
+    its support is left at zero (the first inner loop finds out, the second is the sum).
+    Records: pts Particles, pairs Pairs, kern Kernel, out Stabilization (T_i, a_i, power_i)."""
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    T_out = out.tensor
+    a_out = out.force
+    power = out.power
     n = x.shape[0]
     inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
@@ -211,10 +237,13 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P, T):
 
 
 @njit(cache=True, inline="always")
-def _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho, vol, P, h, inv_h, cg,
-                   kind, c0, alpha, beta, tiny):
+def _momentum_pair(pi, j, x, v, mass, rho, vol, P, c):
     """One pair of momentum_pass: (d, r, e = grad_i W_ij, V_j e, P_j e, -m_j Pi_ij e, the
-    viscous power m_j Pi_ij v_ij . e), branch-free but for monaghan_pi's receding-pair select."""
+    viscous power m_j Pi_ij v_ij . e), branch-free but for monaghan_pi's receding-pair select.
+    pi = (x_i, v_i, rho_i) as 7 floats; c = (h, 1/h, kernel gradient constant, kernel code,
+    sound speed, alpha, beta, r floor), the pass's constants."""
+    xi0, xi1, xi2, vi0, vi1, vi2, rhoi = pi
+    h, inv_h, cg, kind, c0, alpha, beta, tiny = c
     d0 = xi0 - x[j, 0]
     d1 = xi1 - x[j, 1]
     d2 = xi2 - x[j, 2]
@@ -251,8 +280,7 @@ def _power(x, bits):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pair_n, mat,
-                  alpha, beta, art_eps, art_n, w_dp, R, acc, visc_power):
+def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
     a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij + m_j (R_i + R_j) f_ij^n e_ij ]
@@ -270,12 +298,35 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
     The pairs are the support list (module docstring): a skipped particle has none. The test
     on art_eps is outside the pair loops: a branch on it inside kept the loop from being
     vectorised.
+    Records: pts Particles, pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
+    art ArtificialStress, out Rates (acc_i, visc_power_i).
     """
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    vol = pts.vol
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    mat = law.table
+    alpha = visc.alpha
+    beta = visc.beta
+    art_eps = art.eps
+    art_n = art.n
+    w_dp = art.w_dp
+    R = art.R
+    acc = out.acc
+    visc_power = out.power
     n = x.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
     inv_wdp = 1.0 / w_dp
+    c = (h, inv_h, cg, kind, c0, alpha, beta, tiny)
     bits = (float(art_n & 1), float((art_n >> 1) & 1), float((art_n >> 2) & 1),
             float((art_n >> 3) & 1), float((art_n >> 4) & 1))
     for i in prange(n):
@@ -295,8 +346,8 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
-                 dpv) = _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, j, x, v, mass, rho,
-                                       vol, P, h, inv_h, cg, kind, c0, alpha, beta, tiny)
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), j, x, v, mass,
+                                       rho, vol, P, c)
                 s0 += ds0
                 s1 += ds1
                 s2 += ds2
@@ -320,9 +371,8 @@ def momentum_pass(x, v, mass, rho, vol, Q, P, h, kind, dim, offsets, pair_j, pai
         else:
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
-                 dpv) = _momentum_pair(xi0, xi1, xi2, vi0, vi1, vi2, rhoi, pair_j[p], x, v,
-                                       mass, rho, vol, P, h, inv_h, cg, kind, c0, alpha, beta,
-                                       tiny)
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), pair_j[p], x,
+                                       v, mass, rho, vol, P, c)
                 s0 += ds0
                 s1 += ds1
                 s2 += ds2

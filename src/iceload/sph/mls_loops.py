@@ -30,10 +30,11 @@ from .physics.viscosity import monaghan_pi
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, pair_j, pair_n, skip, ql,
-                         sigma, eps_p, crush, failed, mat, mode, dt,
-                         Minv_out, status_out, L_out, e_int, e_plastic, e_crush, newly_failed):
+def mls_deformation_pass(pts, pairs, kern, ql, ice, law, dt, out, work):
     """Per particle i: moment matrix, its (regularised) inverse, velocity gradient, stress.
+
+    Records: pts Particles (pts.vol the start-of-step volumes vol0), pairs Pairs, kern Kernel,
+    ice IceFields (updated), law Law, out Moments (M_i^{-1}, status, L_i), work Work.
 
     With y_j = x_j - x_i, w_ij = V_j W(|y_j|, h) (V_j = vol0_j, start of step) and the self
     term w_ii = V_i W(0):
@@ -48,6 +49,19 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, pair_j, pair_n
     plus a thin skin, where W = 0) with no test and no store (W re-computed in every pass), so
     that LLVM vectorises them (sph/loops.py).
     """
+    x = pts.x
+    v = pts.v
+    vol0 = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    Minv_out = out.minv
+    status_out = out.status
+    L_out = out.L
     n = x.shape[0]
     inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     w0 = cw * shape_w(0.0, kind)
@@ -99,8 +113,8 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, pair_j, pair_n
                 t21 += u2 * y1
                 t22 += u2 * y2
         Mi = Minv_out[i]
-        status_out[i] = mls_inverse(m0, m1x, m1y, m1z, q00, q01, q02, q11, q12, q22, dim, ql,
-                                    Mi)
+        status_out[i] = mls_inverse(m0, (m1x, m1y, m1z), (q00, q01, q02, q11, q12, q22), dim,
+                                    ql, Mi)
         # A = sum w u (y - ybar)^T, ybar = m1 / m0; L = A S^{-1} (S^{-1} = Mi[1:, 1:])
         yb0 = m1x / m0
         yb1 = m1y / m0
@@ -122,8 +136,7 @@ def mls_deformation_pass(x, v, mass, vol0, h, kind, dim, offsets, pair_j, pair_n
             L[0, b] = a00 * c0 + a01 * c1 + a02 * c2
             L[1, b] = a10 * c0 + a11 * c1 + a12 * c2
             L[2, b] = a20 * c0 + a21 * c1 + a22 * c2
-        advance_particle_stress(i, sigma, L, dt, vol0[i], eps_p, crush, failed, mat, mode,
-                                e_int, e_plastic, e_crush, newly_failed)
+        advance_particle_stress(i, ice, L, dt, vol0[i], law, work)
 
 
 @njit(cache=True, parallel=True)
@@ -136,8 +149,7 @@ def mls_density_pass(L, mass, rho, dt, vol):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets, pair_j,
-                           pair_n, skip, mat, alpha, beta, stab_coef, Q_out, f_out, visc_power):
+def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out):
     """Per particle i: pair forces of the stabilisation and of the viscosity, the tensor
     Q_i = V_i sigma_i - T_i / 2 that the adjoint force contracts with grad psi, dissipation.
 
@@ -156,8 +168,28 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
 
     Monaghan viscosity as in the symmetric formulation, with e_ij = grad_i W_ij:
         f_i -= m_i sum_j m_j Pi_ij e_ij,   visc_i += 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0.
-    f_out holds forces (N); mls_force_pass adds the stress force and divides by m_i.
+    Records: pts Particles (current rho and vol), pairs Pairs, kern Kernel, law Law (its
+    table), visc Viscosity, out Stabilization: tensor Q_i, force f_i (N: mls_force_pass adds
+    the stress force and divides by m_i), power visc_i.
     """
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    mat = law.table
+    alpha = visc.alpha
+    beta = visc.beta
+    Q_out = out.tensor
+    f_out = out.force
+    visc_power = out.power
     n = x.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
@@ -242,7 +274,7 @@ def mls_stabilization_pass(x, v, mass, rho, vol, L, sigma, h, kind, dim, offsets
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_n, skip, acc):
+def mls_force_pass(pts, Minv, Q, pairs, kern, acc):
     """Adjoint (Galerkin) internal force, gather form, plus the pair forces already in acc:
 
         f_i = -sum_{k in N(i) + {i}} Q_k grad psi_i(x_k),   Q_k = V_k sigma_k - T_k / 2,
@@ -254,7 +286,18 @@ def mls_force_pass(x, mass, vol0, Minv, Q, h, kind, dim, offsets, pair_j, pair_n
     psi_i(x_k) = I, sum_i f_i (x) x_i = -sum_k Q_k, whose antisymmetric part vanishes (sigma
     symmetric, and the stabilisation part cancels its pair part): no torque. Power:
     sum_i f_i . v_i = -sum_k V_k sigma_k : L_k - sum visc. a_i = f_i / m_i.
+    Records: pts Particles (pts.vol = vol0, this step's weights), pairs Pairs, kern Kernel.
     """
+    x = pts.x
+    mass = pts.mass
+    vol0 = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
     n = x.shape[0]
     inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     w0 = shape_w(0.0, kind)

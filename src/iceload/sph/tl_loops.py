@@ -29,11 +29,10 @@ from .physics.viscosity import monaghan_pi
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair_n, skip,
-                        sigma, eps_p, crush, failed, mat, mode, dt, j_min, j_max,
-                        C_out, F_out, Fd_out, L_out, Q_out, rho, vol, cut, e_int, e_plastic,
-                        e_crush, newly_failed):
-    """Per particle i (not skipped), over its active reference bonds j:
+def tl_deformation_pass(ref, pts, pairs, kern, ice, law, dt, out, work):
+    """Per particle i (not skipped), over its active reference bonds j (records: ref
+    Reference, pts Particles (rho and vol written), pairs Pairs, kern Kernel, ice IceFields
+    (updated), law Law, out TLFieldsOut (C, F, dF, L, Q, cut written), work Work):
 
     M_i  = sum_j V0_j (X_j - X_i) (x) g_ij,       C_i = M_i^{-T}  (physics/gradient.py;
            the corrected gradient C_i g_ij is exact for linear fields, 2D: x-y block only),
@@ -45,9 +44,9 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair
     P_i  = J_i sigma_i F_i^{-T} (first Piola-Kirchhoff), Q_i = P_i C_i (Q_out, the stress
            carried into tl_force_pass; Q_i g_ij = P_i (C_i g_ij)).
 
-    Accumulates e_int += dt V_i (sigma_old + sigma_new)/2 : L_i and the plastic work
-    V_i (y0 + E_p deps / 2) deps (J) and the crushed-layer work in e_crush (crushed state
-    crush), as the symmetric formulation does.
+    Accumulates work.stress += dt V_i (sigma_old + sigma_new)/2 : L_i and the plastic work
+    V_i (y0 + E_p deps / 2) deps (J) and the crushed-layer work in work.crushed (crushed
+    state ice.crush), as the symmetric formulation does.
 
     Invalid particle: no active bond left, or J_i outside (j_min, j_max): its reference map is
     meaningless; it gets zero stress, zero Q and L, cut[i] = 1 and failed = newly_failed = 1
@@ -60,6 +59,31 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair
     pair_j[offsets[i] : offsets[i] + pair_n[i]] (sph/support.py, rebuilt when the skip mask
     changes), which tl_force_pass reads too: both pair loops are free of tests (vectorised).
     """
+    X = ref.X
+    rho0 = ref.rho0
+    j_min = ref.j_min
+    j_max = ref.j_max
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    sigma = ice.sigma
+    failed = ice.failed
+    newly_failed = ice.newly_failed
+    C_out = out.C
+    F_out = out.F
+    Fd_out = out.Fd
+    L_out = out.L
+    Q_out = out.Q
+    cut = out.cut
     n = X.shape[0]
     inv_h, cg, _, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
@@ -208,8 +232,7 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair
         rho[i] = rho0 / J
         vi = mass[i] / rho[i]
         vol[i] = vi
-        advance_particle_stress(i, sigma, L, dt, vi, eps_p, crush, failed, mat, mode, e_int,
-                                e_plastic, e_crush, newly_failed)
+        advance_particle_stress(i, ice, L, dt, vi, law, work)
         # P = J sigma F^-T (P_ab = J sum_c s_ac Finv_bc), Q = P C
         for a in range(3):
             sa0 = s[a, 0]
@@ -224,10 +247,11 @@ def tl_deformation_pass(X, x, v, mass, rho0, h, kind, dim, offsets, pair_j, pair
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, pair_j, pair_n, skip, cut,
-                  failed, mode, Q, F, Fd, mat, alpha, beta, stab, E, dt,
-                  acc, visc_power, hg_power, hg_work, hg_on):
-    """Per particle i (not skipped), over its active reference bonds j:
+def tl_force_pass(ref, pts, pairs, kern, fields, failed, law, visc, hg, dt, out):
+    """Per particle i (not skipped), over its active reference bonds j (records: ref
+    Reference, pts Particles, pairs Pairs, kern Kernel, fields TLFieldsOut of
+    tl_deformation_pass (read), failed (N,) uint8, law Law, visc Viscosity, hg Hourglass
+    (its ``on``, power and work written), out Rates (acc_i, visc_power_i)):
 
     stress (adjoint of dF in tl_deformation_pass, from the internal power
     sum_i V0_i P_i : dF_i = sum_i sum_j V0_i V0_j (v_j - v_i) . P_i C_i g_ij):
@@ -263,6 +287,34 @@ def tl_force_pass(X, x, v, mass, rho0, rho, h, kind, dim, offsets, pair_j, pair_
     distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
     (v_ij . dx = 0).
     """
+    X = ref.X
+    rho0 = ref.rho0
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    Q = fields.Q
+    F = fields.F
+    Fd = fields.Fd
+    cut = fields.cut
+    mat = law.table
+    mode = law.mode
+    alpha = visc.alpha
+    beta = visc.beta
+    stab = hg.stab
+    E = hg.E
+    hg_on = hg.on
+    hg_power = hg.power
+    hg_work = hg.work
+    acc = out.acc
+    visc_power = out.power
     n = X.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)

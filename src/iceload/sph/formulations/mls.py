@@ -43,6 +43,7 @@ import numpy as np
 
 from ...constitutive.crushed import rubble
 from ...constitutive.failure import CRUSHED, REMOVE
+from ...records import Kernel, Law, Moments, Pairs, Particles, Stabilization, Viscosity
 from ..mls_loops import (mls_deformation_pass, mls_density_pass, mls_force_pass,
                          mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
@@ -114,17 +115,17 @@ class MLSFormulation:
         minv = ex.minv
         Q = ex.force_tensor
         pair_j, pair_n = self.support.update(state.position, nlist, skip)
-        mls_deformation_pass(state.position, state.velocity, m.mass, vol0, m.h, m.kernel, m.dim,
-                             nlist.offsets, pair_j, pair_n, skip, self.ql,
-                             state.stress, state.plastic_strain, state.crush,
-                             state.failed, m.material_table, m.failed_mode, dt, minv,
-                             ex.status, state.velocity_gradient, state.stress_work,
-                             state.plastic_work, state.crushed_work, state.newly_failed)
+        start = Particles(state.position, state.velocity, m.mass, state.density, vol0, skip)
+        pairs = Pairs(nlist.offsets, pair_j, pair_n)
+        kern = Kernel(m.h, m.kernel, m.dim)
+        law = Law(m.material_table, m.failed_mode)
+        mls_deformation_pass(start, pairs, kern, self.ql, state.ice_fields(), law, dt,
+                             Moments(minv, ex.status, state.velocity_gradient),
+                             state.work_record())
         mls_density_pass(state.velocity_gradient, m.mass, state.density, dt, state.volume)
-        mls_stabilization_pass(state.position, state.velocity, m.mass, state.density,
-                               state.volume, state.velocity_gradient, state.stress, m.h,
-                               m.kernel, m.dim, nlist.offsets, pair_j, pair_n, skip,
-                               m.material_table, m.viscosity_alpha, m.viscosity_beta,
-                               self.stab_coef, Q, state.acceleration, state.visc_power)
-        mls_force_pass(state.position, m.mass, vol0, minv, Q, m.h, m.kernel, m.dim,
-                       nlist.offsets, pair_j, pair_n, skip, state.acceleration)
+        current = Particles(state.position, state.velocity, m.mass, state.density,
+                            state.volume, skip)
+        mls_stabilization_pass(current, state.velocity_gradient, state.stress, pairs, kern, law,
+                               Viscosity(m.viscosity_alpha, m.viscosity_beta), self.stab_coef,
+                               Stabilization(Q, state.acceleration, state.visc_power))
+        mls_force_pass(start, minv, Q, pairs, kern, state.acceleration)

@@ -21,6 +21,8 @@ import numpy as np
 
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...constitutive.crushed import rubble
+from ...records import (ArtificialStress, Gradients, Kernel, Law, Pairs, Particles, Rates,
+                        Stabilization, Viscosity)
 from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_stress_pass,
                      momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
@@ -75,27 +77,28 @@ class SymmetricRenormalized:
                                    state.art_stress)
         pair_j, pair_n = self.support.update(state.position, nlist, skip)
         np.divide(m.mass, state.density, out=state.volume)   # start-of-step V = m / rho
-        deformation_stress_pass(state.position, state.velocity, m.mass, state.volume, m.h,
-                                m.kernel, m.dim, nlist.offsets, pair_j, pair_n, skip,
-                                state.stress, state.plastic_strain, state.crush,
-                                state.failed, m.material_table, m.failed_mode, dt,
-                                state.correction, state.velocity_gradient, state.stress_work,
-                                state.plastic_work, state.crushed_work, state.newly_failed)
+        pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
+                        skip)
+        pairs = Pairs(nlist.offsets, pair_j, pair_n)
+        kern = Kernel(m.h, m.kernel, m.dim)
+        law = Law(m.material_table, m.failed_mode)
+        deformation_stress_pass(pts, pairs, kern, state.ice_fields(), law, dt,
+                                Gradients(state.correction, state.velocity_gradient),
+                                state.work_record())
         stab = self._crushed and bool(state.failed.any())
         if stab:
             np.copyto(self._weight, state.failed)
-            stabilization_pass(state.position, state.velocity, m.mass, state.volume,
-                               state.velocity_gradient, m.h, m.kernel, m.dim, nlist.offsets,
-                               pair_j, pair_n, skip, self._weight, self.stab_coef,
-                               self._stab_tensor, self._stab_acc, self._stab_power)
+            stabilization_pass(pts, state.velocity_gradient, pairs, kern, self._weight,
+                               self.stab_coef, Stabilization(self._stab_tensor, self._stab_acc,
+                                                             self._stab_power))
         corrected_stress_pass(state.stress, state.correction, state.velocity_gradient, m.mass,
                               state.density, dt, state.corrected_stress, state.volume,
                               self.volume_stress, self._stab_tensor if stab else self._no_tensor)
-        momentum_pass(state.position, state.velocity, m.mass, state.density, state.volume,
-                      state.corrected_stress, self.volume_stress, m.h, m.kernel, m.dim,
-                      nlist.offsets, pair_j, pair_n, m.material_table, m.viscosity_alpha,
-                      m.viscosity_beta, m.artificial_stress, m.artificial_stress_exponent,
-                      m.w_spacing, state.art_stress, state.acceleration, state.visc_power)
+        momentum_pass(pts, state.corrected_stress, self.volume_stress, pairs, kern, law,
+                      Viscosity(m.viscosity_alpha, m.viscosity_beta),
+                      ArtificialStress(m.artificial_stress, m.artificial_stress_exponent,
+                                       m.w_spacing, state.art_stress),
+                      Rates(state.acceleration, state.visc_power))
         if stab:
             state.acceleration += self._stab_acc
             state.visc_power += self._stab_power

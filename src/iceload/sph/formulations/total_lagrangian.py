@@ -66,6 +66,8 @@ import numpy as np
 from ...constitutive.crushed import rubble
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...neighbors.verlet import VerletSearch
+from ...records import (Hourglass, Kernel, Law, Pairs, Particles, Rates, Reference, TLFieldsOut,
+                        Viscosity)
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
 from ..tl_loops import tl_deformation_pass, tl_force_pass
@@ -150,19 +152,18 @@ class TotalLagrangian:
         skip = self.skip_mask(state)
         b = self.bonds
         pair_j, pair_n = self.support.update(self.reference, b, skip)
-        tl_deformation_pass(self.reference, state.position, state.velocity, m.mass,
-                            m.density0, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
-                            state.stress, state.plastic_strain, state.crush,
-                            state.failed, m.material_table, m.failed_mode, dt, J_MIN, J_MAX,
-                            state.correction, ex.deformation_gradient,
-                            ex.deformation_rate, state.velocity_gradient,
-                            state.corrected_stress, state.density, state.volume,
-                            ex.cut, state.stress_work, state.plastic_work,
-                            state.crushed_work, state.newly_failed)
-        tl_force_pass(self.reference, state.position, state.velocity, m.mass, m.density0,
-                      state.density, m.h, m.kernel, m.dim, b.offsets, pair_j, pair_n, skip,
-                      ex.cut, state.failed, m.failed_mode, state.corrected_stress,
-                      ex.deformation_gradient, ex.deformation_rate, m.material_table,
-                      m.viscosity_alpha, m.viscosity_beta, self.stabilization,
-                      self.youngs_modulus, dt, state.acceleration, state.visc_power, self._hg_power,
-                      ex.hourglass_work, self._hg_on)
+        pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
+                        skip)
+        pairs = Pairs(b.offsets, pair_j, pair_n)
+        kern = Kernel(m.h, m.kernel, m.dim)
+        law = Law(m.material_table, m.failed_mode)
+        ref = Reference(self.reference, m.density0, J_MIN, J_MAX)
+        fields = TLFieldsOut(state.correction, ex.deformation_gradient, ex.deformation_rate,
+                             state.velocity_gradient, state.corrected_stress, ex.cut)
+        tl_deformation_pass(ref, pts, pairs, kern, state.ice_fields(), law, dt, fields,
+                            state.work_record())
+        tl_force_pass(ref, pts, pairs, kern, fields, state.failed, law,
+                      Viscosity(m.viscosity_alpha, m.viscosity_beta),
+                      Hourglass(self.stabilization, self.youngs_modulus, self._hg_on,
+                                self._hg_power, ex.hourglass_work), dt,
+                      Rates(state.acceleration, state.visc_power))

@@ -110,13 +110,16 @@ def ql_lambda(ql, r, tr_m2, dim):
 
 
 @njit(cache=True, inline="always")
-def mls_inverse(m0, m1x, m1y, m1z, q00, q01, q02, q11, q12, q22, dim, ql, Minv):
+def mls_inverse(m0, m1, m2, dim, ql, Minv):
     """Minv (4 x 4, written in place) <- M_reg^{-1} of the linear MLS moment matrix.
 
-    Inputs: m0 = sum w, m1 = sum w y, M2 = sum w y y^T given by its entries q_ab (see the
-    module docstring for the block inverse, the QL rule and the fallback). Returns the status
+    Inputs: m0 = sum w, m1 = sum w y = (m1x, m1y, m1z), M2 = sum w y y^T given by its upper
+    entries m2 = (q00, q01, q02, q11, q12, q22) (see the module docstring for the block
+    inverse, the QL rule and the fallback). Returns the status
     (EXACT, REGULARISED, CONSTANT). In 2D only the x-y block is used; row/column 3 are zero.
     """
+    m1x, m1y, m1z = m1
+    q00, q01, q02, q11, q12, q22 = m2
     for a in range(4):
         for b in range(4):
             Minv[a, b] = 0.0
