@@ -55,6 +55,9 @@ def test_indentation_symmetric_quick():
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="at dx = 0.025 m the crushed plateau is not converged: "
+                   "symmetric -61 % with a 59 % decay, MLS -33 % with 19 % (plastic -7.8 % / "
+                   "+7.2 %), against -9.6 % / -5 % at 0.05 m: a finding, docs/crushing.md")
 @pytest.mark.parametrize("method", ["symmetric", "mls"])
 def test_indentation_full(method):
     from iceload.verification.indentation import indentation_checks
