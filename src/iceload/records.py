@@ -18,8 +18,10 @@ with ``inline="always"``, and also through locals unpacked from several fields i
 statement (``vol, length = out.vol, out.length``: FEM's element volumes and lengths stayed
 zero that way). So: one field per statement before the loop; inside a prange body write only
 through those locals, or inside a function that Numba compiles as a call
-(constitutive/ice.advance_particle_stress). tests/unit/test_records.py checks both patterns
-on the installed Numba, and each pass's own tests check its outputs.
+(in a helper inlined there, by index: constitutive/ice.advance_particle_stress reaches the
+records' arrays as ``ice[1]``, which the transform keeps as long as the record is the pass's
+own argument, not a tuple built inside the pass). tests/unit/test_records.py checks these
+patterns on the installed Numba, and each pass's own tests check its outputs.
 
 Conventions: arrays are C-contiguous float64 unless said; N particles (or nodes), E elements.
 """

@@ -54,7 +54,7 @@ def _contract(s, L):
     return acc
 
 
-@njit(cache=True)   # not inline="always": see the note below
+@njit(cache=True, inline="always")
 def advance_particle_stress(i, ice, L, dt, vol, law, work):
     """update_ice_stress for particle i of ``ice`` (records.IceFields) with its bookkeeping in
     ``work`` (records.Work): stress work += dt V (sigma_old + sigma_new)/2 : L, plastic work
@@ -64,28 +64,36 @@ def advance_particle_stress(i, ice, L, dt, vol, law, work):
     for every particle) and the failure flags. ``law`` (records.Law): material table and
     failed-particle mode. Returns tr(D).
 
-    It is called inside the passes' ``prange`` loops and writes through the records' fields.
-    Numba's parallel transform drops such writes when they are visible to it (numba issues
-    5872, 7135: a store into an array reached through a namedtuple inside a prange body, or
-    inside a function inlined into it at Numba's level, is lost); a compiled call keeps them.
-    """
+    It is inlined into the passes' ``prange`` loops and writes into the records' arrays, so it
+    reaches them **by index** (``ice[1]`` is eps_p, the order of records.IceFields and
+    records.Work): Numba's parallel transform drops a store into an array reached through a
+    namedtuple's attribute inside a prange body (numba issues 5872, 7135), not one reached by
+    index, as long as the record is the pass's own argument (records.py). Compiled as a call
+    instead it was safe but cost 10-35 % of a step (the reference counts of the records'
+    arrays, every particle, on both threads)."""
     mat = law.table
-    eps_p = ice.eps_p
-    crush = ice.crush
-    s = ice.sigma[i]
+    sigma = ice[0]
+    eps_p = ice[1]
+    crush = ice[2]
+    failed = ice[3]
+    newly_failed = ice[4]
+    e_int = work[0]
+    e_plastic = work[1]
+    e_crush = work[2]
+    s = sigma[i]
     work0 = _contract(s, L)
     y0 = mat[MAT_YIELD] + mat[MAT_EP] * eps_p[i]
     crush[i, 1] += dt * (L[0, 0] + L[1, 1] + L[2, 2])
     deps, dk, dw, trd, newly = update_ice_stress(s, L, dt, eps_p[i], crush[i, 0], crush[i, 1],
-                                                 ice.failed[i] != 0, mat, law.mode)
-    work.stress[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
+                                                 failed[i] != 0, mat, law.mode)
+    e_int[i] += 0.5 * dt * vol * (work0 + _contract(s, L))
     if deps > 0.0:
         eps_p[i] += deps
-        work.plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
+        e_plastic[i] += vol * (y0 + 0.5 * mat[MAT_EP] * deps) * deps
     if dk > 0.0:
         crush[i, 0] += dk
-        work.crushed[i] += vol * dw
+        e_crush[i] += vol * dw
     if newly:
-        ice.failed[i] = 1
-        ice.newly_failed[i] = 1
+        failed[i] = 1
+        newly_failed[i] = 1
     return trd
