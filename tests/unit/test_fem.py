@@ -221,12 +221,13 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     L = scratch(3, 3)
     hg, bulk = z3(), z3()
     vol0 = np.full(ne, DX ** 3)
+    vol_out, rho_out, len_out = z3(), z3(), z3()
     element_pass(x, v, Elements(mesh.conn, vol0, 900.0),
                  IceFields(stress, z3(), z3(2), failed, failed.copy()),
                  Law(mat.pack(), KEEP), Work(z3(), z3(), z3()),
                  Erosion(failed.copy(), failed.copy(), 0.2 * DX), ElementControl(0.1, 1.5, 0.06),
                  1e-5, ElementScratch(scratch(8, 3), scratch(8, 3), scratch(8, 3), L),
-                 ElementOut(z3(), z3(), z3(), fe, hg, bulk))
+                 ElementOut(vol_out, rho_out, len_out, fe, hg, bulk))
     L = L[~np.isnan(L).any(axis=(1, 2))]      # the threads that took elements
     assert len(L) >= 1
     np.testing.assert_allclose(L, np.broadcast_to(A, L.shape), atol=1e-16)
@@ -237,3 +238,11 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
                                rtol=1e-6, atol=1e-9 * np.abs(expected).max())
     assert np.abs(hg).max() < 1e-20
     assert not failed.any()
+    # the pass's own outputs land (a Numba parallel-transform bug once dropped them silently,
+    # docs/design-notes.md): the volumes of the distorted mesh, the density from them, lengths
+    from iceload.fem.loops import volumes
+    expected_vol = np.empty(ne)
+    volumes(x, mesh.conn, expected_vol)
+    np.testing.assert_allclose(vol_out, expected_vol, rtol=1e-12)
+    np.testing.assert_allclose(rho_out, 900.0 * vol0 / expected_vol, rtol=1e-12)
+    assert (len_out > 0.2 * DX).all() and (len_out < 2.0 * DX).all()
