@@ -89,6 +89,7 @@ class FEMSolver(PointKinematics):
         self.eroded_energy = 0.0         # J, stress work of the eroded elements
         self._floor = 1e-9 * float(model.mass.min()) if n else 0.0
         self._min_length = float(mesh.spacing)
+        self._law = Law(model.material_table, fem_stress_mode(model.failed_mode))
 
     # -------------------------------------------------------------------------
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
@@ -122,7 +123,7 @@ class FEMSolver(PointKinematics):
                      Elements(mesh.conn, ex.volume0, m.density0),
                      IceFields(ex.stress, ex.plastic_strain, ex.crush, ex.failed,
                                self.newly_failed),
-                     Law(m.material_table, fem_stress_mode(m.failed_mode)),
+                     self._law,
                      Work(ex.stress_work, ex.plastic_work, ex.crushed_work),
                      Erosion(eroded, self.newly_eroded, self.erosion_min_length),
                      ElementControl(self.hourglass, m.viscosity_beta, m.viscosity_alpha), dt,

@@ -117,17 +117,20 @@ def setup(case: CaseConfig, position: np.ndarray | None = None,
 
 
 def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.ndarray,
-                contact_distance: float, dt_length: float) -> Model:
+                contact_distance: float, dt_length: float | None = None) -> Model:
     """The Model of a method's points (SPH particles or FEM nodes) on the Setup ``s``: the
     points, their masses, drive flags, contact distance and CFL length are the method's; the
-    rest (material, environment, contact law, kernel and viscosity settings) is the case's."""
+    rest (material, environment, contact law, kernel and viscosity settings) is the case's.
+    ``dt_length`` None: half the kernel support (the SPH rule)."""
     case = s.case
     dim = s.dim
     dx = case.ice.spacing
     kind = kernel_code(case.method.kernel)
     h = case.smoothing_length
+    support = support_factor(kind) * h
     return Model(
-        dim=dim, kernel=kind, h=h, support=support_factor(kind) * h, dt_length=dt_length,
+        dim=dim, kernel=kind, h=h, support=support,
+        dt_length=0.5 * support if dt_length is None else dt_length,
         spacing=dx, position0=np.ascontiguousarray(position0, dtype=np.float64),
         mass=np.ascontiguousarray(mass, dtype=np.float64), density0=s.material.density,
         boundary=np.ascontiguousarray(boundary, dtype=np.uint8),
@@ -160,10 +163,9 @@ def build(case: CaseConfig, position: np.ndarray | None = None,
     """Return (model, state, control, structure) of the SPH methods: a particle on every cell
     centre of the Setup (``setup``: the same arguments), of the cell's mass."""
     s = setup(case, position, boundary, velocity)
-    support = support_factor(kernel_code(case.method.kernel)) * case.smoothing_length
     n = s.centres.shape[0]
     model = point_model(s, s.centres, np.full(n, s.material.density * case.ice.spacing ** s.dim),
-                        s.boundary, case.contact.thickness * case.ice.spacing, 0.5 * support)
+                        s.boundary, case.contact.thickness * case.ice.spacing)
     v0 = s.control.band_velocity(0.0) if s.velocity is None else s.velocity
     state = State.initial(model, v0)
     return model, state, s.control, s.structure

@@ -3,11 +3,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from ..constitutive.materials import IceMaterial
-from ..records import IceFields, Work
+from ..records import Environment, IceFields, Kernel, Law, Penalty, Viscosity, Work
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,29 @@ class Model:
     @property
     def num_particles(self) -> int:
         return self.position0.shape[0]
+
+    # the model's constant records for the passes (records.py), built once per model
+    @cached_property
+    def kernel_record(self) -> Kernel:
+        return Kernel(self.h, self.kernel, self.dim)
+
+    @cached_property
+    def law_record(self) -> Law:
+        return Law(self.material_table, self.failed_mode)
+
+    @cached_property
+    def viscosity_record(self) -> Viscosity:
+        return Viscosity(self.viscosity_alpha, self.viscosity_beta)
+
+    @cached_property
+    def penalty_record(self) -> Penalty:
+        return Penalty(self.contact_stiffness, self.contact_damping, self.static_friction,
+                       self.friction, self.contact_distance)
+
+    @cached_property
+    def environment_record(self) -> Environment:
+        return Environment(self.gravity, self.water, self.water_density,
+                           self.spacing ** self.dim, self.spacing)
 
 
 def ramp_factor(t: float, ramp: float) -> float:

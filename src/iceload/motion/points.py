@@ -8,7 +8,7 @@ sdf_arrays), ``p_ext``, ``p_contact`` (per-point work arrays), ``work_external``
 from __future__ import annotations
 
 from ..contact.loops import contact_pass, surface_record
-from ..records import ContactOut, Environment, Penalty, Power
+from ..records import ContactOut, Power
 from .integrator import kick
 
 
@@ -19,8 +19,7 @@ class PointKinematics:
         s = self.structure
         contact_pass(state.position, state.velocity, m.mass, ignore,
                      surface_record(s, self._grid),
-                     Penalty(m.contact_stiffness, m.contact_damping, m.static_friction,
-                             m.friction, m.contact_distance), dt,
+                     m.penalty_record, dt,
                      ContactOut(state.contact_force, state.contact_point, state.contact_face))
 
     def _kick(self, state, band_velocity, half_dt, after):
@@ -28,7 +27,6 @@ class PointKinematics:
         m = self.model
         kick(state.velocity, state.position, state.acceleration, state.contact_force, m.mass,
              m.boundary, band_velocity,
-             Environment(m.gravity, m.water, m.water_density, m.spacing ** m.dim, m.spacing),
-             half_dt, after, Power(self.p_ext, self.p_contact))
+             m.environment_record, half_dt, after, Power(self.p_ext, self.p_contact))
         self.work_external += half_dt * self.p_ext.sum()
         self.work_contact += half_dt * self.p_contact.sum()

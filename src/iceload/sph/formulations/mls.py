@@ -43,7 +43,7 @@ import numpy as np
 
 from ...constitutive.crushed import rubble
 from ...constitutive.failure import CRUSHED, REMOVE
-from ...records import Kernel, Law, Moments, Pairs, Particles, Stabilization, Viscosity
+from ...records import Moments, Pairs, Particles, Stabilization
 from ..mls_loops import (mls_deformation_pass, mls_density_pass, mls_force_pass,
                          mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
@@ -117,8 +117,8 @@ class MLSFormulation:
         pair_j, pair_n = self.support.update(state.position, nlist, skip)
         start = Particles(state.position, state.velocity, m.mass, state.density, vol0, skip)
         pairs = Pairs(nlist.offsets, pair_j, pair_n)
-        kern = Kernel(m.h, m.kernel, m.dim)
-        law = Law(m.material_table, m.failed_mode)
+        kern = m.kernel_record
+        law = m.law_record
         mls_deformation_pass(start, pairs, kern, self.ql, state.ice_fields(), law, dt,
                              Moments(minv, ex.status, state.velocity_gradient),
                              state.work_record())
@@ -126,6 +126,6 @@ class MLSFormulation:
         current = Particles(state.position, state.velocity, m.mass, state.density,
                             state.volume, skip)
         mls_stabilization_pass(current, state.velocity_gradient, state.stress, pairs, kern, law,
-                               Viscosity(m.viscosity_alpha, m.viscosity_beta), self.stab_coef,
+                               m.viscosity_record, self.stab_coef,
                                Stabilization(Q, state.acceleration, state.visc_power))
         mls_force_pass(start, minv, Q, pairs, kern, state.acceleration)

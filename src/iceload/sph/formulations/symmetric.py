@@ -21,8 +21,7 @@ import numpy as np
 
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...constitutive.crushed import rubble
-from ...records import (ArtificialStress, Gradients, Kernel, Law, Pairs, Particles, Rates,
-                        Stabilization, Viscosity)
+from ...records import ArtificialStress, Gradients, Pairs, Particles, Rates, Stabilization
 from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_stress_pass,
                      momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
@@ -80,8 +79,8 @@ class SymmetricRenormalized:
         pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
                         skip)
         pairs = Pairs(nlist.offsets, pair_j, pair_n)
-        kern = Kernel(m.h, m.kernel, m.dim)
-        law = Law(m.material_table, m.failed_mode)
+        kern = m.kernel_record
+        law = m.law_record
         deformation_stress_pass(pts, pairs, kern, state.ice_fields(), law, dt,
                                 Gradients(state.correction, state.velocity_gradient),
                                 state.work_record())
@@ -95,7 +94,7 @@ class SymmetricRenormalized:
                               state.density, dt, state.corrected_stress, state.volume,
                               self.volume_stress, self._stab_tensor if stab else self._no_tensor)
         momentum_pass(pts, state.corrected_stress, self.volume_stress, pairs, kern, law,
-                      Viscosity(m.viscosity_alpha, m.viscosity_beta),
+                      m.viscosity_record,
                       ArtificialStress(m.artificial_stress, m.artificial_stress_exponent,
                                        m.w_spacing, state.art_stress),
                       Rates(state.acceleration, state.visc_power))

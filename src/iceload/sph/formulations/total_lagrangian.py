@@ -66,8 +66,7 @@ import numpy as np
 from ...constitutive.crushed import rubble
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...neighbors.verlet import VerletSearch
-from ...records import (Hourglass, Kernel, Law, Pairs, Particles, Rates, Reference, TLFieldsOut,
-                        Viscosity)
+from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOut
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
 from ..tl_loops import tl_deformation_pass, tl_force_pass
@@ -155,15 +154,15 @@ class TotalLagrangian:
         pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
                         skip)
         pairs = Pairs(b.offsets, pair_j, pair_n)
-        kern = Kernel(m.h, m.kernel, m.dim)
-        law = Law(m.material_table, m.failed_mode)
+        kern = m.kernel_record
+        law = m.law_record
         ref = Reference(self.reference, m.density0, J_MIN, J_MAX)
         fields = TLFieldsOut(state.correction, ex.deformation_gradient, ex.deformation_rate,
                              state.velocity_gradient, state.corrected_stress, ex.cut)
         tl_deformation_pass(ref, pts, pairs, kern, state.ice_fields(), law, dt, fields,
                             state.work_record())
         tl_force_pass(ref, pts, pairs, kern, fields, state.failed, law,
-                      Viscosity(m.viscosity_alpha, m.viscosity_beta),
+                      m.viscosity_record,
                       Hourglass(self.stabilization, self.youngs_modulus, self._hg_on,
                                 self._hg_power, ex.hourglass_work), dt,
                       Rates(state.acceleration, state.visc_power))
