@@ -48,16 +48,19 @@ def test_three_point_bending_failure_load(method, tmp_path):
 
 def test_indentation_symmetric_quick():
     """The crushing check of the default suite: a plane-strain strip on a frictionless wall,
-    perfectly plastic (F/h = 2 sigma_y / sqrt 3) and crushed (the law's plateau, no decay)."""
+    perfectly plastic (F/h = 2 sigma_y / sqrt 3) and crushed (the law's plateau at the start
+    of the flow, and the band's strength F / (h - offset) while it slides; the seeded single
+    band must form, or the sliding check is NaN and fails)."""
     from iceload.verification.indentation import indentation_checks
     for check in indentation_checks("symmetric", dx=0.05):
         assert check.passed, (check.quantity, check.computed, check.expected, check.note)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="at dx = 0.025 m the crushed plateau is not converged: "
-                   "symmetric -61 % with a 59 % decay, MLS -33 % with 19 % (plastic -7.8 % / "
-                   "+7.2 %), against -9.6 % / -5 % at 0.05 m: a finding, docs/crushing.md")
+@pytest.mark.xfail(strict=True, reason="at dx = 0.025 m the crushed band is weaker than the "
+                   "law: F / (h - offset) -18.0 % (symmetric) and -17.7 % (MLS) while it "
+                   "slides, against -2.9 % / -9.3 % at 0.05 m (plateau -8.5 % / -11.8 %, "
+                   "plastic +2.8 % / +2.6 %): a finding, docs/crushing.md")
 @pytest.mark.parametrize("method", ["symmetric", "mls"])
 def test_indentation_full(method):
     from iceload.verification.indentation import indentation_checks
@@ -67,8 +70,8 @@ def test_indentation_full(method):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="total Lagrangian SPH keeps its reference neighbours "
-                   "and cannot follow the extrusion of the strip at the wall (+48 % plastic, "
-                   "+27 % crushed at dx = 0.05 m): a finding, docs/crushing.md")
+                   "and cannot follow the flow (+9.4 % plastic, +23.4 % crushed at dx = 0.05 m, "
+                   "and no sliding band forms): a finding, docs/crushing.md")
 def test_indentation_total_lagrangian():
     from iceload.verification.indentation import indentation_checks
     for check in indentation_checks("total_lagrangian", dx=0.05):

@@ -4,15 +4,34 @@ driven at the study's drift speed onto a rigid frictionless wall, free above and
 - Failure off, perfectly plastic J2 ice: the strip carries F/h = 2 sigma_y / sqrt(3) (the
   plane-strain strength of a Mises material: s_zz = 0, p = sigma/2, q = sqrt(3) sigma / 2).
 - Crushed model: the ice fails at once (failure stresses of 1 kPa) and is crushed ice
-  throughout; steady isochoric flow against the wall is the same homogeneous state with the
-  crushed envelope q = q_r + M p, so the strip carries the plateau
-  F/h = 2 q_r / (sqrt(3) - M) (constitutive.crushed.plane_strain_plateau), and must keep it:
-  the mean over the second 0.1 s within 10 % of the mean over the first (no decay as the
-  crushed layer extrudes), over the 0.2 s that start 0.05 s after the ramp's end.
+  throughout; isochoric flow against the wall is the homogeneous state with the crushed
+  envelope q = q_r + M p, so the strip carries the plateau F/h = 2 q_r / (sqrt(3) - M)
+  (constitutive.crushed.plane_strain_plateau).
 
-F is the wall's reaction per metre of width (the 2D loads), h the initial thickness; the
-plateau is the mean of the per-step reaction over its window (the drive reaches the drift
-speed over ``time.ramp``).
+**The mechanism is chosen, not left to round-off.** The strip, free above and below against
+a frictionless wall, flows by a single shear band through its thickness: the part between
+the band and the wall slides along the band and up (or down) the wall at the drive speed
+(it is free to; nothing holds it in y). A band of a non-dilatant material (s_zz = 0 in it
+too) carries the homogeneous state (normal stress sigma / 2, shear stress sigma / 2 on the
+45-degree plane), so the plateau is the same; but as the two parts slide apart by an offset
+Delta across the thickness, the band's overlap, and so the load, falls as h - Delta
+(F = sigma (h - Delta): the geometric softening of a sliding wedge, a hand calculation, not
+a numerical loss). On an exactly symmetric lattice the strip may instead keep a symmetric
+bulge for a while, whichever round-off decides; so that every spacing and formulation runs
+the same mechanism, the wall-side half of the strip starts with a transverse seed velocity
+of ``SEED_SPEED`` (0.7 % of the drift). The offset Delta is measured as the difference of the
+mean transverse displacements of the strip's two ends (``END_REGION`` of it at each).
+
+The checks, each a mean of the wall's reaction per metre (F, the 2D load; every step's
+reaction averaged over ``sample`` s):
+
+- the plateau, over the start of the flow: after the ramp (``time.ramp``) and before the
+  offset reaches ``EARLY_OFFSET`` h (the geometry still that of the homogeneous solution):
+  F/h, for the plastic and the crushed strip;
+- the crushed strip keeps its strength while it flows (no loss as the crushed layer slides
+  and extrudes): F / (h - |Delta|) over offsets from ``EARLY_OFFSET`` h to
+  ``SLIDE_OFFSET`` h (a sliding distance of up to a third of the band's length), against the
+  same plateau.
 """
 from __future__ import annotations
 
@@ -26,15 +45,29 @@ from .common import Check, base_case, make_solver
 
 THICKNESS = 0.5
 SIGMA_Y = 2.5e6
+SEED_SPEED = 0.01      # m/s, transverse, on the wall-side half of the strip at t = 0
+END_REGION = 0.2       # m of the strip at each end whose mean y displacement gives the offset
+EARLY_OFFSET = 0.05    # offset / h that ends the plateau window
+SLIDE_OFFSET = 0.25    # offset / h that ends the sliding window
+RAMP = 0.1
 
 
-def _strip(method, dx, overrides, t_end, sample=1.0e-3):
+def _strip(method, dx, overrides, t_end, stop_offset, sample=1.0e-3):
+    """Run the strip; returns (case, t, F, offset, state): F the wall's reaction (N per m)
+    averaged over each ``sample``, offset Delta (m) at the sample's end. Stops at t_end or
+    once |Delta| > stop_offset (m)."""
     case = base_case(method, {"case.dimension": 2, "ice.spacing": dx, "ice.length": 2.0,
                               "ice.thickness": THICKNESS, "ice.boundary_layers": 2,
-                              "time.ramp": 0.1, "time.end": t_end,
+                              "time.ramp": RAMP, "time.end": t_end,
                               "structure.friction": 0.0, **overrides})
     model, state, control, solver, dt = make_solver(case, None)
-    t, f = [], []
+    x0 = model.position0
+    front = x0[:, 0].max()       # the strip's end that faces the wall (the drift is +x)
+    back = x0[:, 0].min()
+    wall_end = x0[:, 0] > front - END_REGION
+    drive_end = x0[:, 0] < back + END_REGION
+    state.velocity[x0[:, 0] > 0.5 * (front + back), 1] += SEED_SPEED
+    t, f, off = [], [], []
     impulse, t_last = 0.0, 0.0
     structure = solver.structure
     while state.t < t_end:
@@ -42,49 +75,69 @@ def _strip(method, dx, overrides, t_end, sample=1.0e-3):
         solver.step(state, control, dts)
         impulse += structure.reaction(state)[0] * dts
         if state.t - t_last >= sample:
+            dy = state.position[:, 1] - x0[:, 1]
             t.append(state.t)
             f.append(impulse / (state.t - t_last))
+            off.append(float(dy[wall_end].mean() - dy[drive_end].mean()))
             impulse, t_last = 0.0, state.t
-    return case, np.array(t), np.array(f), state
+            if abs(off[-1]) > stop_offset:
+                break
+    return case, np.array(t), np.array(f), np.abs(np.array(off)), state
 
 
-def _window_mean(t, f, a, b):
-    sel = (t > a) & (t <= b)
-    return float(f[sel].mean()) if sel.any() else math.nan
+def _windows(t, offset):
+    """Masks of the plateau window (after the ramp, offset < EARLY_OFFSET h) and the sliding
+    window (from there to SLIDE_OFFSET h); the plateau window is the whole run after the ramp
+    when the offset never reaches EARLY_OFFSET h."""
+    after = t > RAMP
+    reached = after & (offset >= EARLY_OFFSET * THICKNESS)
+    t_early = t[reached][0] if reached.any() else np.inf
+    early = after & (t < t_early)
+    slide = (t >= t_early) & (offset <= SLIDE_OFFSET * THICKNESS)
+    return early, slide
 
 
-def indentation_checks(method="symmetric", dx=0.05, plastic_end=0.5, crushed_end=0.35):
-    """The perfectly plastic strip (mean over its last 0.2 s, once the pile-up at the wall has
-    settled), and the crushed strip's plateau and its decay over the 0.2 s that start 0.05 s
-    after the ramp (later the pile of crushed ice at the wall changes the geometry that the
-    homogeneous solution assumes)."""
+def _mean(values, mask):
+    return float(values[mask].mean()) if mask.any() else math.nan
+
+
+def _span(t, mask):
+    return f"t = {t[mask][0]:.3f}-{t[mask][-1]:.3f} s" if mask.any() else "no samples"
+
+
+def indentation_checks(method="symmetric", dx=0.05, plastic_end=0.3, crushed_end=0.35):
+    """The perfectly plastic strip's and the crushed strip's plateaus, and the crushed strip's
+    strength while its band slides (module docstring)."""
+    h = THICKNESS
     plastic = {"ice.material.yield_stress": SIGMA_Y, "ice.material.tangent_modulus": 0.0,
                "ice.failure.max_principal_stress": 1.0e12,
                "ice.failure.max_shear_stress": 1.0e12}
-    case, t, f, _ = _strip(method, dx, plastic, plastic_end)
-    a, b = plastic_end - 0.2, plastic_end
-    ph = _window_mean(t, f, a, b) / THICKNESS
-    out = [Check("indentation, plastic strip (2D)", method, "F/h (Pa)", ph,
+    case, t, f, off, _ = _strip(method, dx, plastic, plastic_end, EARLY_OFFSET * h)
+    early, _ = _windows(t, off)
+    out = [Check("indentation, plastic strip (2D)", method, "F/h (Pa)", _mean(f, early) / h,
                  2.0 * SIGMA_Y / math.sqrt(3.0), 0.05,
                  f"dx = {dx} m, perfectly plastic sigma_y = {SIGMA_Y:g} Pa, failure off; mean "
-                 f"over t = {a:g}-{b:g} s", {"time": t, "F_per_h": f / THICKNESS})]
+                 f"over {_span(t, early)} (offset < {EARLY_OFFSET:g} h)",
+                 {"time": t, "F_per_h": f / h, "offset": off})]
     crushed = {"ice.material.yield_stress": SIGMA_Y, "ice.material.tangent_modulus": 0.0,
                "ice.failure.max_principal_stress": 1.0e3,
                "ice.failure.max_shear_stress": 1.0e3, "method.failed_particles": "crushed"}
-    case, t, f, state = _strip(method, dx, crushed, crushed_end)
+    case, t, f, off, state = _strip(method, dx, crushed, crushed_end, 1.2 * SLIDE_OFFSET * h)
     c = case.ice.crushed
     expected = plane_strain_plateau(c.residual_strength, drucker_prager_slope(c.friction_angle))
-    a, b = crushed_end - 0.2, crushed_end
-    early = _window_mean(t, f, a, a + 0.1) / THICKNESS
-    late = _window_mean(t, f, a + 0.1, b) / THICKNESS
-    plateau = 0.5 * (early + late)
-    out.append(Check("indentation, crushed strip (2D)", method, "F/h (Pa)", plateau, expected,
-                     0.10, f"dx = {dx} m, q_r = {c.residual_strength:g} Pa, phi = "
-                     f"{c.friction_angle:g} deg, all ice crushed ({state.failed.mean():.0%} "
-                     f"failed); mean over t = {a:g}-{b:g} s",
-                     {"time": t, "F_per_h": f / THICKNESS}))
-    out.append(Check("indentation, crushed strip (2D)", method, "late/early plateau - 1",
-                     late / early - 1.0 if early else math.nan, 0.0, 0.10,
-                     f"means over t = {a + 0.1:g}-{b:g} s ({late:.4g} Pa) and "
-                     f"{a:g}-{a + 0.1:g} s ({early:.4g} Pa): the plateau does not decay"))
+    early, slide = _windows(t, off)
+    law = (f"dx = {dx} m, q_r = {c.residual_strength:g} Pa, phi = {c.friction_angle:g} deg, "
+           f"all ice crushed ({state.failed.mean():.0%} failed)")
+    series = {"time": t, "F_per_h": f / h, "offset": off}
+    out.append(Check("indentation, crushed strip (2D)", method, "F/h (Pa)", _mean(f, early) / h,
+                     expected, 0.10, f"{law}; mean over {_span(t, early)} (offset < "
+                     f"{EARLY_OFFSET:g} h)", series))
+    reached = bool(slide.any()) and off[slide].max() >= 0.8 * SLIDE_OFFSET * h
+    ligament = _mean(f / np.maximum(h - off, 1e-9), slide) if reached else math.nan
+    out.append(Check("indentation, crushed strip (2D)", method, "F/(h - offset) (Pa)", ligament,
+                     expected, 0.10,
+                     f"{law}; the band's strength while it slides: mean over {_span(t, slide)} "
+                     f"(offset {EARLY_OFFSET:g}-{SLIDE_OFFSET:g} h"
+                     + ("" if reached else f"; not reached by t = {t[-1]:.3f} s: no single "
+                        "band") + ")", series))
     return out
