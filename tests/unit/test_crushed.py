@@ -173,20 +173,23 @@ def test_onset_then_crushed_within_steps(table):
 
 def test_indentation_windows_follow_the_offset_not_the_clock():
     """The indentation check's windows (verification/indentation._windows): the plateau is
-    after the ramp and before the ends' offset reaches EARLY_OFFSET h, the sliding window from
-    there to SLIDE_OFFSET h; without a single band (no offset) the plateau is the whole run
-    after the ramp and there is no sliding window."""
+    from SETTLE after the first contact until the ends' offset reaches EARLY_OFFSET h, the
+    sliding window from there to SLIDE_OFFSET h; without a single band (no offset) the plateau
+    runs to the end and there is no sliding window."""
     import numpy as np
     from iceload.verification import indentation as ind
     h = ind.THICKNESS
     t = np.linspace(0.0, 0.4, 401)
     # an offset growing at 1.5 m/s from t = 0.12 s (a band sliding at the drift speed)
     offset = np.maximum(0.0, 1.5 * (t - 0.12))
-    early, slide = ind._windows(t, offset)
+    f = np.where(t >= 0.07, 1.0e6, 0.0)            # contact from t = 0.07 s
+    early, slide = ind._windows(t, f, offset)
     t_early = 0.12 + ind.EARLY_OFFSET * h / 1.5
     t_slide = 0.12 + ind.SLIDE_OFFSET * h / 1.5
-    assert t[early].min() > ind.RAMP and abs(t[early].max() - t_early) < 2e-3
+    assert abs(t[early].min() - 0.07 - ind.SETTLE) < 2e-3 and abs(t[early].max() - t_early) < 2e-3
     assert abs(t[slide].min() - t_early) < 2e-3 and abs(t[slide].max() - t_slide) < 2e-3
     assert not (early & slide).any()
-    early, slide = ind._windows(t, np.zeros_like(t))
-    assert early.sum() == (t > ind.RAMP).sum() and not slide.any()
+    early, slide = ind._windows(t, f, np.zeros_like(t))
+    assert early.sum() == (t >= 0.07 + ind.SETTLE - 1e-9).sum() and not slide.any()
+    early, slide = ind._windows(t, np.zeros_like(t), offset)   # never touched: no windows
+    assert not early.any() and not slide.any()

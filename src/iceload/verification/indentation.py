@@ -25,9 +25,10 @@ mean transverse displacements of the strip's two ends (``END_REGION`` of it at e
 The checks, each a mean of the wall's reaction per metre (F, the 2D load; every step's
 reaction averaged over ``sample`` s):
 
-- the plateau, over the start of the flow: after the ramp (``time.ramp``) and before the
-  offset reaches ``EARLY_OFFSET`` h (the geometry still that of the homogeneous solution):
-  F/h, for the plastic and the crushed strip;
+- the plateau, over the start of the flow: from ``SETTLE`` s after the strip first touches
+  the wall (the load builds up within a few ms; the elastic wave crosses the strip in 0.6 ms)
+  until the offset reaches ``EARLY_OFFSET`` h (the geometry still that of the homogeneous
+  solution): F/h, for the plastic and the crushed strip;
 - the crushed strip keeps its strength while it flows (no loss as the crushed layer slides
   and extrudes): F / (h - |Delta|) over offsets from ``EARLY_OFFSET`` h to
   ``SLIDE_OFFSET`` h (a sliding distance of up to a third of the band's length), against the
@@ -50,6 +51,7 @@ END_REGION = 0.2       # m of the strip at each end whose mean y displacement gi
 EARLY_OFFSET = 0.05    # offset / h that ends the plateau window
 SLIDE_OFFSET = 0.25    # offset / h that ends the sliding window
 RAMP = 0.1
+SETTLE = 0.01          # s after the first contact that the plateau window starts
 
 
 def _strip(method, dx, overrides, t_end, stop_offset, sample=1.0e-3):
@@ -85,11 +87,12 @@ def _strip(method, dx, overrides, t_end, stop_offset, sample=1.0e-3):
     return case, np.array(t), np.array(f), np.abs(np.array(off)), state
 
 
-def _windows(t, offset):
-    """Masks of the plateau window (after the ramp, offset < EARLY_OFFSET h) and the sliding
-    window (from there to SLIDE_OFFSET h); the plateau window is the whole run after the ramp
-    when the offset never reaches EARLY_OFFSET h."""
-    after = t > RAMP
+def _windows(t, f, offset):
+    """Masks of the plateau window (from SETTLE after the first contact, f > 0, to an offset of
+    EARLY_OFFSET h) and the sliding window (from there to SLIDE_OFFSET h); the plateau window
+    runs to the end when the offset never reaches EARLY_OFFSET h."""
+    touched = f > 0.0
+    after = t >= (t[touched][0] + SETTLE if touched.any() else np.inf)
     reached = after & (offset >= EARLY_OFFSET * THICKNESS)
     t_early = t[reached][0] if reached.any() else np.inf
     early = after & (t < t_early)
@@ -113,7 +116,7 @@ def indentation_checks(method="symmetric", dx=0.05, plastic_end=0.3, crushed_end
                "ice.failure.max_principal_stress": 1.0e12,
                "ice.failure.max_shear_stress": 1.0e12}
     case, t, f, off, _ = _strip(method, dx, plastic, plastic_end, EARLY_OFFSET * h)
-    early, _ = _windows(t, off)
+    early, _ = _windows(t, f, off)
     out = [Check("indentation, plastic strip (2D)", method, "F/h (Pa)", _mean(f, early) / h,
                  2.0 * SIGMA_Y / math.sqrt(3.0), 0.05,
                  f"dx = {dx} m, perfectly plastic sigma_y = {SIGMA_Y:g} Pa, failure off; mean "
@@ -125,7 +128,7 @@ def indentation_checks(method="symmetric", dx=0.05, plastic_end=0.3, crushed_end
     case, t, f, off, state = _strip(method, dx, crushed, crushed_end, 1.2 * SLIDE_OFFSET * h)
     c = case.ice.crushed
     expected = plane_strain_plateau(c.residual_strength, drucker_prager_slope(c.friction_angle))
-    early, slide = _windows(t, off)
+    early, slide = _windows(t, f, off)
     law = (f"dx = {dx} m, q_r = {c.residual_strength:g} Pa, phi = {c.friction_angle:g} deg, "
            f"all ice crushed ({state.failed.mean():.0%} failed)")
     series = {"time": t, "F_per_h": f / h, "offset": off}
