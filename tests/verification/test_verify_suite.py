@@ -59,8 +59,8 @@ def test_indentation_symmetric_quick():
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="at dx = 0.025 m the crushed band is weaker than the "
                    "law: F / (h - offset) -18.0 % (symmetric) and -17.7 % (MLS) while it "
-                   "slides, against -2.9 % / -9.3 % at 0.05 m (plateau -8.5 % / -11.8 %, "
-                   "plastic +2.8 % / +2.6 %): a finding, docs/crushing.md")
+                   "slides, against -2.9 % / -9.3 % at 0.05 m (plateau -7.0 % / -9.2 %, "
+                   "plastic +2.2 % / +2.0 %): a finding, docs/crushing.md")
 @pytest.mark.parametrize("method", ["symmetric", "mls"])
 def test_indentation_full(method):
     from iceload.verification.indentation import indentation_checks
@@ -70,7 +70,7 @@ def test_indentation_full(method):
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="total Lagrangian SPH keeps its reference neighbours "
-                   "and cannot follow the flow (+9.4 % plastic, +23.4 % crushed at dx = 0.05 m, "
+                   "and cannot follow the flow (+8.9 % plastic, +22.9 % crushed at dx = 0.05 m, "
                    "and no sliding band forms): a finding, docs/crushing.md")
 def test_indentation_total_lagrangian():
     from iceload.verification.indentation import indentation_checks
