@@ -32,7 +32,9 @@ reaction averaged over ``sample`` s):
 - the crushed strip keeps its strength while it flows (no loss as the crushed layer slides
   and extrudes): F / (h - |Delta|) over offsets from ``EARLY_OFFSET`` h to
   ``SLIDE_OFFSET`` h (a sliding distance of up to a third of the band's length), against the
-  same plateau.
+  same plateau. This assumes the sliding wedge, which is how the crushed law as shipped
+  (phi = 30 deg) flows; a pressure-independent strip (phi = 0, or the J2 one) flows
+  otherwise (its offset does not follow the wedge's), and the check is not made for it.
 """
 from __future__ import annotations
 
