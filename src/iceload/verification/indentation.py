@@ -138,7 +138,7 @@ def indentation_checks(method="symmetric", dx=0.05, plastic_end=0.3, crushed_end
                      expected, 0.10, f"{law}; mean over {_span(t, early)} (offset < "
                      f"{EARLY_OFFSET:g} h)", series))
     reached = bool(slide.any()) and off[slide].max() >= 0.8 * SLIDE_OFFSET * h
-    ligament = _mean(f / np.maximum(h - off, 1e-9), slide) if reached else math.nan
+    ligament = _mean(f / (h - off), slide) if reached else math.nan   # off <= 0.3 h
     out.append(Check("indentation, crushed strip (2D)", method, "F/(h - offset) (Pa)", ligament,
                      expected, 0.10,
                      f"{law}; the band's strength while it slides: mean over {_span(t, slide)} "
