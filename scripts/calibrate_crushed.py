@@ -39,6 +39,7 @@ def run_at(q_r, args, out: Path):
         # ISO 19906's global crushing pressure is for a stiff structure: the rigid column
         # (the study case's elastic one adds its own dynamics to the load)
         "structure.model": "rigid",
+        "time.cfl": 0.3,           # the step factor the calibration was made with
         **dict(args.set)})
     res = iceload.run(case, out / f"qr-{q_r / 1e6:.3f}MPa", threads=args.threads)
     s = res.summary

@@ -179,7 +179,7 @@ def test_estimate_before_allocating():
     assert est.particles == 52 * 52 * 2 == build(case)[0].num_particles
     E, nu, rho = 5.0e9, 0.33, 900.0
     c = math.sqrt(E * (1 - nu) / ((1 + nu) * (1 - 2 * nu)) / rho)
-    dt = 0.3 * (1.2 * 0.25) / (c + 1.5)              # cfl * h / (c + |v|), cubic support 2h
+    dt = 0.45 * (1.2 * 0.25) / (c + 1.5)             # cfl * h / (c + |v|), the case's cfl 0.45
     assert est.steps == pytest.approx(1.0 / dt, rel=1e-3)
     assert est.memory_bytes < 1e9 and est.wall_s > 0
 

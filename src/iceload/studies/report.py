@@ -94,8 +94,16 @@ def _setup(outcomes, overrides, wall):
         f"| ring: outer diameter (m), upper / lower angle (deg) | {s.ring.outer_diameter}, "
         f"{s.ring.upper_angle} / {s.ring.lower_angle} |",
         f"| structure model | {s.model.value} |",
+        f"| symmetry plane | {_symmetry(case)} |",
         "",
     ]
+
+
+def _symmetry(case) -> str:
+    if case.case.symmetry == "xz":
+        return ("xz: the half y > 0 modelled, the loads reported for the whole structure "
+                "(Fy, Mx, Mz zero by symmetry; docs/symmetry.md)")
+    return "none (the whole ice sheet and structure)"
 
 
 def _table3(cells, shapes, methods, model, prefix=""):
