@@ -30,6 +30,9 @@ class MethodSpec:
     dimensions: tuple = (2, 3)     # case.dimension values it supports
     water: bool = True             # environment.water supported
     cfl_max: float = 0.8           # largest time.cfl it accepts
+    # largest time.cfl at which its loads were measured unchanged (docs/time-step.md: the
+    # smooth column, 1 s, loads within 1.5 % of CFL 0.3); above it a warning
+    cfl_tested: float = 0.5
     verified: bool = True          # part of `iceload verify`'s formulation checks
     rate_per_thread: float = 0.6e6  # particle-steps/s on one core, for run-time estimates
     symmetry: bool = False         # case.symmetry = 'xz' supported (docs/symmetry.md)
@@ -62,21 +65,22 @@ _ENTRIES = (
     MethodSpec("symmetric", "symmetric", SPH,
                "iceload.sph.formulations.symmetric:SymmetricRenormalized",
                options=(("stabilization", "symmetric.crushed_stabilization"),),
-               rate_per_thread=0.9e6, symmetry=True,
+               rate_per_thread=0.9e6, symmetry=True, cfl_tested=0.7,
                summary="symmetric renormalized SPH (updated Lagrangian, LS-DYNA FORM 3)"),
     MethodSpec("total_lagrangian", "total Lagrangian", SPH,
                "iceload.sph.formulations.total_lagrangian:TotalLagrangian",
                options=(("stabilization", "total_lagrangian.stabilization"),),
-               rate_per_thread=0.6e6, symmetry=True,
+               rate_per_thread=0.6e6, symmetry=True, cfl_tested=0.6,
                summary="total Lagrangian renormalized SPH (LS-DYNA FORM 8)"),
     MethodSpec("mls", "MLS", SPH, "iceload.sph.formulations.mls:MLSFormulation",
                options=(("ql", "mls.ql"), ("stabilization", "mls.stabilization")),
-               rate_per_thread=0.57e6, symmetry=True, summary="MLS-based SPH (LS-DYNA FORM 12)"),
+               rate_per_thread=0.57e6, symmetry=True, cfl_tested=0.45,
+               summary="MLS-based SPH (LS-DYNA FORM 12)"),
     MethodSpec("fem", "FEM", MESH, "iceload.fem.solver:FEMSolver",
                options=(("hourglass", "fem.hourglass"), ("erosion_mass", "fem.erosion_mass"),
                         ("erosion_min_length", "fem.erosion_min_length")),
                dimensions=(3,), water=False, cfl_max=0.7, verified=False, rate_per_thread=0.8e6,
-               symmetry=True,
+               symmetry=True, cfl_tested=0.7,
                summary="8-node hexahedra with one-point integration, hourglass control and "
                        "erosion"),
 )

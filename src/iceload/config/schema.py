@@ -87,9 +87,9 @@ class CaseSection(_Section):
 # time-step factor: the largest that ran stably on the smooth column (0.25 m, 0.1 s, no ramp:
 # the first-contact impact and crushing) for every SPH formulation (1.0 blew up within 20
 # steps) and for FEM (0.8 gave a 54 % energy error; each method's limit is its registry
-# entry's cfl_max); above CFL_TESTED a warning
+# entry's cfl_max); above the entry's cfl_tested (the largest factor at which the smooth
+# column's 1 s loads stayed those of CFL 0.3, docs/time-step.md) a warning
 CFL_MAX = max(m.cfl_max for m in METHODS.values())
-CFL_TESTED = 0.5
 # particles through the ice thickness below which the crushing peak is not converged with
 # the spacing (docs/resolution: the smooth column, symmetric, 2 s: peak 3.70 / 3.15 / 2.83 MN
 # at 2 / 3 / 4 particles, the load's fluctuation twice as large at 2 as at 3 or 4)
@@ -450,10 +450,11 @@ class CaseConfig(_Section):
         """Settings that are allowed but outside what was tested (printed by validate and
         run, and kept in the summary)."""
         out = []
-        if self.time.cfl > CFL_TESTED:
-            out.append(f"time.cfl = {self.time.cfl:g} is above {CFL_TESTED:g}, the largest "
-                       "step factor verified to keep the energy balance within 0.1 %: watch "
-                       "the energy_balance_error")
+        spec = method_spec(self.method.name)
+        if self.time.cfl > spec.cfl_tested:
+            out.append(f"time.cfl = {self.time.cfl:g} is above {spec.cfl_tested:g}, the largest "
+                       f"step factor at which the {spec.label} loads were measured unchanged "
+                       "(docs/time-step.md): watch the energy_balance_error")
         layers = self.ice.thickness / self.ice.spacing
         if self.case.dimension == 3 and layers < PEAK_LAYERS - 0.05:     # 0.167 m: 2.99
             out.append(f"ice.spacing = {self.ice.spacing:g} puts {layers:.3g} particles through "
