@@ -334,9 +334,12 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
                                processes=True, dashboard_address=None)
         client = Client(cluster)
     try:
+        # the runs start in the plan's order (Dask's own order of equal-priority tasks is
+        # not the submission order): a study stopped part way has whole rows finished
         futures = {client.submit(run_one, s, str((out / s.name).resolve()), threads,
-                                 key=f"iceload-{s.name}-{time.time_ns()}", pure=False): s
-                   for s in specs}
+                                 key=f"iceload-{s.name}-{time.time_ns()}", pure=False,
+                                 priority=len(specs) - i): s
+                   for i, s in enumerate(specs)}
         for fut in as_completed(futures):
             spec = futures[fut]
             try:
