@@ -133,3 +133,16 @@ def test_sensitivity_runs_go_to_their_own_folders_and_into_the_report(study):
     # the study's own table is still the study's runs only
     table = report.split("## Table 3")[1].split("## Runs")[0]
     assert "sensitivity" not in table
+
+
+def test_one_worker_runs_the_plan_in_its_order(tmp_path):
+    """A study stopped part way must have the plan's first runs finished (whole rows of
+    Table 3): Dask takes equal-priority tasks in an order of its own, so each run's
+    priority is its place in the plan. Four very short runs on one worker finish in order."""
+    short = {**TINY, "time.end": 0.002, "time.ramp": 0.001, "time.startup": 0.001}
+    specs = plan(["smooth", "ring"], ["symmetric", "total_lagrangian"], short,
+                 study_setting=False)
+    lines = []
+    outcomes = execute(specs, tmp_path, workers=1, progress=lines.append)
+    assert all(o.status == "completed" for o in outcomes), [o.message for o in outcomes]
+    assert [line.split()[0] for line in lines] == [s.name for s in specs]
