@@ -137,8 +137,9 @@ def test_sensitivity_runs_go_to_their_own_folders_and_into_the_report(study):
 
 def test_one_worker_runs_the_plan_in_its_order(tmp_path):
     """A study stopped part way must have the plan's first runs finished (whole rows of
-    Table 3): Dask takes equal-priority tasks in an order of its own, so each run's
-    priority is its place in the plan. Four very short runs on one worker finish in order."""
+    Table 3): Dask takes tasks submitted together in an order of its own, so the runs are
+    handed out one per free worker in the plan's order. Four very short runs on one worker
+    finish in order; on two workers the first to finish is one of the first two."""
     short = {**TINY, "time.end": 0.002, "time.ramp": 0.001, "time.startup": 0.001}
     specs = plan(["smooth", "ring"], ["symmetric", "total_lagrangian"], short,
                  study_setting=False)
@@ -146,3 +147,9 @@ def test_one_worker_runs_the_plan_in_its_order(tmp_path):
     outcomes = execute(specs, tmp_path, workers=1, progress=lines.append)
     assert all(o.status == "completed" for o in outcomes), [o.message for o in outcomes]
     assert [line.split()[0] for line in lines] == [s.name for s in specs]
+    lines = []
+    outcomes = execute(specs, tmp_path / "two", workers=2, progress=lines.append)
+    assert all(o.status == "completed" for o in outcomes), [o.message for o in outcomes]
+    names = [line.split()[0] for line in lines]
+    assert sorted(names) == sorted(s.name for s in specs)
+    assert names[0] in {s.name for s in specs[:2]}

@@ -324,6 +324,11 @@ def execute(specs, out_dir, workers: int = 2, scheduler: str | None = None,
     return [outcomes[s.name] for s in specs]
 
 
+def _slots(client) -> int:
+    """Runs the cluster can take at once: one per worker thread."""
+    return sum(client.nthreads().values())
+
+
 def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
     from dask.distributed import Client, LocalCluster, as_completed
     cluster = None
@@ -333,21 +338,36 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
         cluster = LocalCluster(n_workers=max(1, min(workers, len(specs))), threads_per_worker=1,
                                processes=True, dashboard_address=None)
         client = Client(cluster)
+        client.wait_for_workers(len(cluster.workers))
     try:
-        # the runs start in the plan's order (Dask's own order of equal-priority tasks is
-        # not the submission order): a study stopped part way has whole rows finished
-        futures = {client.submit(run_one, s, str((out / s.name).resolve()), threads,
-                                 key=f"iceload-{s.name}-{time.time_ns()}", pure=False,
-                                 priority=len(specs) - i): s
-                   for i, s in enumerate(specs)}
-        for fut in as_completed(futures):
-            spec = futures[fut]
+        # one run per free worker, handed out in the plan's order: Dask's own placement of
+        # many tasks submitted at once neither kept that order (the 0.125 m study started
+        # ring-mls before smooth-mls) nor, with priorities, kept both workers busy (one sat
+        # idle with ten runs to go); a study stopped part way now has whole rows finished
+        pending = list(specs)
+        futures = {}
+
+        def submit_next():
+            spec = pending.pop(0)
+            fut = client.submit(run_one, spec, str((out / spec.name).resolve()), threads,
+                                key=f"iceload-{spec.name}-{time.time_ns()}", pure=False)
+            futures[fut] = spec
+            return fut
+
+        # (a scheduler whose workers are still starting gets one run now, more as they come)
+        running = as_completed([submit_next()
+                                for _ in range(min(max(1, _slots(client)), len(pending)))])
+        for fut in running:
+            spec = futures.pop(fut)
             try:
                 o = fut.result()
             except Exception as exc:  # the worker itself died (memory, signal)
                 o = RunOutcome(spec, "failed", {}, f"worker lost: {type(exc).__name__}: {exc}")
             progress(f"{spec.name:28s} {o.status:10s} {o.wall_time_s:8.1f} s"
                      + (f"  {o.message}" if o.message and not o.ok else ""))
+            # a cluster that grew (or shrank) meanwhile gets as many runs as it has workers
+            while pending and len(futures) < max(1, _slots(client)):
+                running.add(submit_next())
             yield o
     finally:
         client.close()
