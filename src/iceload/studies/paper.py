@@ -346,17 +346,19 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
         # idle with ten runs to go); a study stopped part way now has whole rows finished
         pending = list(specs)
         futures = {}
+        running = as_completed()
 
-        def submit_next():
-            spec = pending.pop(0)
-            fut = client.submit(run_one, spec, str((out / spec.name).resolve()), threads,
-                                key=f"iceload-{spec.name}-{time.time_ns()}", pure=False)
-            futures[fut] = spec
-            return fut
+        def fill():
+            # as many runs in flight as the cluster has worker threads (at least one: a
+            # scheduler whose workers are still starting gets one now, more as they come)
+            while pending and len(futures) < max(1, _slots(client)):
+                spec = pending.pop(0)
+                fut = client.submit(run_one, spec, str((out / spec.name).resolve()), threads,
+                                    key=f"iceload-{spec.name}-{time.time_ns()}", pure=False)
+                futures[fut] = spec
+                running.add(fut)
 
-        # (a scheduler whose workers are still starting gets one run now, more as they come)
-        running = as_completed([submit_next()
-                                for _ in range(min(max(1, _slots(client)), len(pending)))])
+        fill()
         for fut in running:
             spec = futures.pop(fut)
             try:
@@ -365,9 +367,7 @@ def _dask_map(specs, out: Path, workers, scheduler, threads, progress):
                 o = RunOutcome(spec, "failed", {}, f"worker lost: {type(exc).__name__}: {exc}")
             progress(f"{spec.name:28s} {o.status:10s} {o.wall_time_s:8.1f} s"
                      + (f"  {o.message}" if o.message and not o.ok else ""))
-            # a cluster that grew (or shrank) meanwhile gets as many runs as it has workers
-            while pending and len(futures) < max(1, _slots(client)):
-                running.add(submit_next())
+            fill()
             yield o
     finally:
         client.close()
