@@ -7,7 +7,9 @@ import pytest
 
 import iceload
 from iceload.cli import main
+from iceload.fem.loops import min_live
 from iceload.fem.solver import make_fem_solver
+from iceload.motion.integrator import max_speed
 from iceload.simulation.runner import EnergyAccount
 from iceload.verification.common import ELASTIC, base_case
 from iceload.verification.impact import contact_measures
@@ -138,6 +140,39 @@ def test_erosion_books_mass_and_energy(mode):
         assert s.removed_mass == pytest.approx(s.eroded_mass_element, rel=1e-6)
         assert s.eroded_kinetic > 0.0
     assert np.abs(r["balance"]).max() < 0.01
+
+
+def test_mass_scaling_holds_the_step_at_its_floor_and_closes_the_energy_balance():
+    """A 0.75 x 0.5 x 0.125 m sheet (dx = 0.0625 m) driven at 3 m/s for 60 ms into a 0.25 m
+    column crushes elements to about 0.56 dx. With method.fem.mass_scaling = 0.8,
+    stepped as the runner steps (dt = cfl l / (c + |v|max) each step), no step is shorter
+    than that of an element of 0.8 dx, the nodal masses are the ice's plus the added mass,
+    and the energy balance (the kinetic energy the added mass took booked) still closes."""
+    dx, end, floor = 0.0625, 0.06, 0.8
+    case = iceload.load_case("demo", {
+        "method.name": "fem", "method.fem.mass_scaling": floor, "ice.length": 0.75,
+        "ice.width": 0.5, "ice.spacing": dx, "ice.thickness": 0.125,
+        "structure.diameter": 0.25, "ice.gap": 0.0, "ice.boundary_layers": 2,
+        "time.end": end, "ice.drift_velocity": [3.0, 0.0, 0.0], "time.startup": 0.0})
+    model, state, control, structure, solver, dt = make_fem_solver(case)
+    account = EnergyAccount(model, state, solver)
+    ice_mass = float(model.mass.sum())
+    c, cfl = model.material.sound_speed, case.time.cfl
+    shortest, step_lengths, balance = np.inf, [], []
+    while state.t < end:
+        vmax = max_speed(state.velocity)
+        dt = solver.stable_dt(state, cfl, vmax)
+        step_lengths.append(dt * (c + vmax) / cfl)     # the length this step is set by
+        solver.step(state, control, dt)
+        shortest = min(shortest, min_live(solver.length))
+        balance.append(account(state)["balance_error"])
+    assert shortest < 0.7 * dx                     # the crushed elements are below the floor
+    assert min(step_lengths) >= floor * dx * (1.0 - 1e-9)
+    assert solver.added_mass.sum() > 0.0
+    assert model.mass.sum() == pytest.approx(ice_mass + solver.added_mass.sum(), rel=1e-12)
+    assert solver.scaling_kinetic > 0.0
+    # (the first steps' relative error is of energies near zero)
+    assert np.abs(balance[len(balance) // 4:]).max() < 1.0e-3
 
 
 def test_cli_demo_fem_run_writes_the_usual_outputs(tmp_path):

@@ -241,6 +241,24 @@ def test_deck_round_trip(tmp_path, dyna, name, method):
         assert math.isclose(_one(deck, "DATABASE", sub).dt, case.time.output_interval)
 
 
+@pytest.mark.parametrize("scaling", [0.0, 0.6])
+def test_fem_mass_scaling_is_selective_dt2ms(tmp_path, dyna, scaling):
+    """method.fem.mass_scaling f is LS-DYNA's selective mass scaling: DT2MS = -f dx / c (the
+    step l / c of an element of f dx, c the P-wave speed sqrt((lambda + 2G) / rho) by hand);
+    off (0) when f is 0."""
+    out = tmp_path / "ms.k"
+    assert main(["export", "lsdyna", "demo", "-o", str(out), "--set", "method.name=fem",
+                 "--set", f"method.fem.mass_scaling={scaling}"]) == 0
+    case = iceload.load_case("demo")
+    mat = case.ice.material
+    E, nu, rho = mat.youngs_modulus, mat.poisson_ratio, mat.density
+    lam, G = E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
+    c = math.sqrt((lam + 2 * G) / rho)
+    dt2ms = _one(dyna(out.read_text()), "CONTROL", "TIMESTEP").dt2ms
+    # (a 10-character field keeps 4 significant digits of it)
+    assert math.isclose(dt2ms, -scaling * case.ice.spacing / c, rel_tol=1e-3, abs_tol=0.0)
+
+
 def test_user_mesh_structure(tmp_path, dyna):
     """A structure from a mesh file: its triangles become the shells."""
     import trimesh

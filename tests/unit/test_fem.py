@@ -251,3 +251,38 @@ def test_element_pass_patch_test_and_elastic_stress_on_a_distorted_mesh():
     np.testing.assert_allclose(vol_out, expected_vol, rtol=1e-12)
     np.testing.assert_allclose(rho_out, 900.0 * vol0 / expected_vol, rtol=1e-12)
     assert (len_out > 0.2 * DX).all() and (len_out < 2.0 * DX).all()
+
+
+def test_mass_scaling_gives_the_floor_step_and_keeps_momentum():
+    """Selective mass scaling on a 2 x 1 x 1 mesh: element 0 crushed to 0.4 dx, element 1 at
+    dx, a floor of 0.5 dx. By hand: element 0 needs m_e ((0.5 / 0.4)^2 - 1) = 0.5625 m_e, an
+    eighth on each of its nodes; its effective length l sqrt(1 + added / m_e) is the floor;
+    element 1 gets nothing; momentum is unchanged and the kinetic energy lost is what the
+    nodal sums say; a second call at the same lengths adds nothing."""
+    from iceload.fem.loops import scale_masses
+    mesh = hex_mesh_from_centres(lattice((2, 1, 1), DX), DX)
+    me = 900.0 * DX ** 3
+    element_mass = np.full(2, me)
+    mass = lumped_mass(mesh, element_mass)
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=(mesh.num_nodes, 3))
+    p0 = (mass[:, None] * v).sum(axis=0)
+    ke0 = 0.5 * (mass * (v ** 2).sum(axis=1)).sum()
+    m0 = mass.copy()
+    length = np.array([0.4 * DX, DX])
+    added = np.zeros(2)
+    lmin, dm, de = scale_masses(mesh.conn, length, element_mass, added, 0.5 * DX, v, mass)
+    assert added[0] == pytest.approx(0.5625 * me, rel=1e-12) and added[1] == 0.0
+    assert dm == pytest.approx(0.5625 * me, rel=1e-12)
+    gain = np.zeros(mesh.num_nodes)
+    gain[mesh.conn[0]] = 0.5625 * me / 8.0
+    np.testing.assert_allclose(mass, m0 + gain, rtol=1e-12)
+    assert lmin == pytest.approx(0.5 * DX, rel=1e-12)
+    np.testing.assert_allclose((mass[:, None] * v).sum(axis=0), p0, rtol=0, atol=1e-12 * me)
+    ke1 = 0.5 * (mass * (v ** 2).sum(axis=1)).sum()
+    assert de > 0.0 and ke0 - ke1 == pytest.approx(de, rel=1e-9)
+    assert scale_masses(mesh.conn, length, element_mass, added, 0.5 * DX, v, mass)[1] == 0.0
+    # an eroded element (length inf) sets no step and gets no mass
+    length[0] = np.inf
+    lmin, dm, _ = scale_masses(mesh.conn, length, element_mass, added, 0.5 * DX, v, mass)
+    assert lmin == pytest.approx(DX) and dm == 0.0

@@ -178,6 +178,26 @@ def case_to_toml(case: CaseConfig) -> str:
     return tomli_w.dumps(case_to_dict(case))
 
 
+def run_identity(case: CaseConfig) -> str:
+    """What makes two runs the same run (a study reusing a finished run, a checkpoint
+    continuing one): the resolved case as TOML, with the option tables of the methods the case
+    does not run (``[method.fem]`` for an SPH run, ``[method.mls]`` for a symmetric one; the
+    registry's ``options``) at their defaults, since nothing reads them."""
+    from .methods import method_spec, registered
+    own = _option_tables(method_spec(case.method.name))
+    data = case_to_dict(case)
+    for name in registered():
+        for table in _option_tables(method_spec(name)) - own:
+            section = getattr(case.method, table, None)
+            if section is not None:
+                data["method"][table] = case_to_dict(type(section)())
+    return tomli_w.dumps(data)
+
+
+def _option_tables(spec) -> set:
+    return {path.split(".")[0] for _, path in spec.options if "." in path}
+
+
 def with_overrides(case: CaseConfig, overrides: Mapping[str, Any]) -> CaseConfig:
     data = _resolve_paths(apply_overrides(case_to_dict(case), overrides), Path.cwd())
     return _check_files(validate_case(data))

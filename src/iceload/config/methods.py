@@ -78,7 +78,8 @@ _ENTRIES = (
                summary="MLS-based SPH (LS-DYNA FORM 12)"),
     MethodSpec("fem", "FEM", MESH, "iceload.fem.solver:FEMSolver",
                options=(("hourglass", "fem.hourglass"), ("erosion_mass", "fem.erosion_mass"),
-                        ("erosion_min_length", "fem.erosion_min_length")),
+                        ("erosion_min_length", "fem.erosion_min_length"),
+                        ("mass_scaling", "fem.mass_scaling")),
                dimensions=(3,), water=False, cfl_max=0.7, verified=False, rate_per_thread=0.8e6,
                symmetry=True, cfl_tested=0.7,
                summary="8-node hexahedra with one-point integration, hourglass control and "

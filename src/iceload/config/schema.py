@@ -154,6 +154,11 @@ class FEMOptions(_Section):
         description="with the crushed model: an element is eroded only when it is too "
                     "distorted to go on (inverted, volume ratio outside 0.1-10, or its length "
                     "below this fraction of the spacing, which would cut the time step)")
+    mass_scaling: float = Field(
+        0.0, ge=0.0, lt=1.0,
+        description="selective mass scaling (LS-DYNA DT2MS < 0): an element shorter than this "
+                    "fraction of the spacing gets the mass that gives it the time step of an "
+                    "element of that length (0: off); nodal momentum is kept")
 
 
 # the flat [method] keys of earlier versions -> the method table(s) that now hold them

@@ -238,6 +238,46 @@ def remove_eroded_mass(conn, newly_eroded, element_mass, v, mass, floor):
 
 
 @njit(cache=True)
+def scale_masses(conn, length, element_mass, added, floor_length, v, mass):
+    """Selective mass scaling (method.fem.mass_scaling): every live element shorter than
+    ``floor_length`` is given the added mass m_e ((floor / l)^2 - 1) that makes its P-wave
+    step that of an element of length ``floor_length`` (c ~ 1 / sqrt(rho)), one eighth on
+    each of its 8 nodes as the lumped mass is shared. Added mass only grows
+    (``added`` (E,) kg per element, updated). A node that gains mass keeps its momentum (its
+    velocity scaled by m_old / m_new), so the kinetic energy it loses is returned.
+    ``length`` the elements' characteristic lengths (inf when eroded). Returns (smallest
+    effective length l sqrt(1 + added / m_e) of the live elements, mass added now (kg),
+    kinetic energy lost (J))."""
+    lmin = math.inf
+    dm_total = 0.0
+    de_total = 0.0
+    for e in range(conn.shape[0]):
+        le = length[e]
+        if not le < math.inf:
+            continue
+        me = element_mass[e]
+        if le < floor_length:
+            need = me * ((floor_length / le) ** 2 - 1.0)
+            if need > added[e]:
+                share = (need - added[e]) / 8.0
+                added[e] = need
+                dm_total += 8.0 * share
+                for a in range(8):
+                    n = conn[e, a]
+                    r = mass[n] / (mass[n] + share)
+                    v2 = v[n, 0] ** 2 + v[n, 1] ** 2 + v[n, 2] ** 2
+                    de_total += 0.5 * mass[n] * v2 * (1.0 - r)
+                    mass[n] += share
+                    v[n, 0] *= r
+                    v[n, 1] *= r
+                    v[n, 2] *= r
+        leff = le * math.sqrt(1.0 + added[e] / me) if me > 0.0 else le
+        if leff < lmin:
+            lmin = leff
+    return lmin, dm_total, de_total
+
+
+@njit(cache=True)
 def min_live(length):
     m = math.inf
     for e in range(length.shape[0]):

@@ -21,7 +21,11 @@ bulk viscosity Q1 / Q2 (1.5 / 0.06, LS-DYNA's defaults). ``method.failed_particl
 and is eroded only when too distorted to go on (inverted, volume ratio outside 0.1-10, or
 its length below ``method.fem.erosion_min_length`` x spacing); any other mode: a failed element
 is eroded at once (the study's FEM with erosion). ``failed_contact`` is an SPH key: a node
-left without a live element always leaves the contact.
+left without a live element always leaves the contact. ``method.fem.mass_scaling`` f > 0:
+selective mass scaling (LS-DYNA DT2MS < 0): an element shorter than f x spacing is given the
+mass that makes its step that of an element of f x spacing (loops.scale_masses; the nodes
+keep their momentum, the kinetic energy that costs is booked with ``scaling_kinetic``), so
+the crushed layer no longer sets the step (docs/time-step.md).
 """
 from __future__ import annotations
 
@@ -38,7 +42,7 @@ from ..records import (Adjacency, ElementControl, ElementFieldsIn, ElementOut, E
 from ..structure.structure import record_structure_loads
 from .builder import build_fem
 from .loops import (SCRATCH_STRIDE, element_pass, fem_stress_mode, min_live, node_pass,
-                    remove_eroded_mass)
+                    remove_eroded_mass, scale_masses)
 
 
 class _NoNeighbors:
@@ -52,7 +56,8 @@ class FEMSolver(PointKinematics):
     neighbors_per_particle = 0.0     # no neighbour list (the summary's figure)
 
     def __init__(self, model, mesh, structure, hourglass: float = 0.1,
-                 erosion_mass: str = "keep", erosion_min_length: float = 0.2):
+                 erosion_mass: str = "keep", erosion_min_length: float = 0.2,
+                 mass_scaling: float = 0.0):
         self.model = model
         self.mesh = mesh
         self.structure = structure
@@ -76,6 +81,11 @@ class FEMSolver(PointKinematics):
         self.newly_eroded = np.zeros(ne, dtype=np.uint8)
         self.node_crushed = np.zeros(n, dtype=np.uint8)
         self.erosion_min_length = float(erosion_min_length) * float(mesh.spacing)
+        # selective mass scaling: the shortest element length the step is set by (0: off)
+        self.mass_scaling = float(mass_scaling)
+        self.scaling_length = self.mass_scaling * float(mesh.spacing)
+        self.added_mass = np.zeros(ne)   # kg per element (only grows)
+        self.scaling_kinetic = 0.0       # J of kinetic energy the added mass took (momentum kept)
         self.hg_power = np.zeros(ne)
         self.bulk_power = np.zeros(ne)
         self.work_external = 0.0
@@ -150,17 +160,25 @@ class FEMSolver(PointKinematics):
             self.eroded_mass_element += float(ex.mass[new].sum())
             self.eroded_energy += float(ex.stress_work[new].sum())
             if self.remove_mass:
-                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded, ex.mass,
+                # an eroded element's added mass goes with its own
+                emass = ex.mass + self.added_mass if self.mass_scaling > 0.0 else ex.mass
+                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded, emass,
                                             state.velocity, m.mass, self._floor)
                 self.removed_mass += dm
                 self.eroded_kinetic += de
+        if self.mass_scaling > 0.0:
+            # before the node pass: the accelerations and the next step see the added mass
+            ml, _, de = scale_masses(mesh.conn, self.length, ex.mass, self.added_mass,
+                                     self.scaling_length, state.velocity, m.mass)
+            self.scaling_kinetic += de
+        else:
+            ml = min_live(self.length)
         node_pass(Adjacency(mesh.node_offsets, mesh.node_elements, mesh.node_corners),
                   ElementFieldsIn(self.fe, eroded, ex.failed, ex.stress, ex.plastic_strain,
                                   ex.density),
                   m.mass, state.acceleration,
                   NodeFieldsOut(state.stress, state.plastic_strain, state.density,
                                 state.failed, self.node_crushed))
-        ml = min_live(self.length)
         if np.isfinite(ml) and ml > 0.0:
             self._min_length = ml
 
@@ -193,12 +211,14 @@ class FEMSolver(PointKinematics):
         return {"internal": float(ex.stress_work.sum()),
                 "plastic_work": float(ex.plastic_work.sum()),
                 "crushed_work": float(ex.crushed_work.sum()),
-                "removed_kinetic": self.eroded_kinetic,
+                "removed_kinetic": self.eroded_kinetic + self.scaling_kinetic,
                 "extra": {"hourglass_energy": self.hourglass_energy,
                           "eroded_mass": self.eroded_mass_element,
                           "removed_mass": self.removed_mass,
                           "eroded_energy": self.eroded_energy,
-                          "eroded_kinetic": self.eroded_kinetic}}
+                          "eroded_kinetic": self.eroded_kinetic,
+                          "added_mass": self.added_mass_now(state),
+                          "scaling_kinetic": self.scaling_kinetic}}
 
     def vtk_cells(self, state):
         """FEM frames: the elements not eroded as VTK hexahedra (node order of fem.elements, the
@@ -236,7 +256,17 @@ class FEMSolver(PointKinematics):
                 "eroded_kinetic_energy": self.eroded_kinetic,
                 "hourglass_energy": self.hourglass_energy,
                 "bulk_viscosity_energy": self.bulk_viscosity_energy,
-                "hourglass_coefficient": self.hourglass}
+                "hourglass_coefficient": self.hourglass,
+                "mass_scaling": self.mass_scaling,
+                "added_mass": self.added_mass_now(state),
+                "added_mass_fraction": self.added_mass_now(state) / total_mass,
+                "scaling_kinetic_energy": self.scaling_kinetic}
+
+    def added_mass_now(self, state) -> float:
+        """kg the mass scaling has put on the nodes (less what left with removed elements)."""
+        if self.remove_mass:
+            return float(self.added_mass[state.own.eroded == 0].sum())
+        return float(self.added_mass.sum())
 
 
 def make_fem_solver(case, centres=None, boundary=None, velocity=None):
@@ -244,7 +274,7 @@ def make_fem_solver(case, centres=None, boundary=None, velocity=None):
     model, state, control, structure, mesh = build_fem(case, centres, boundary, velocity)
     opts = case.method.fem
     solver = FEMSolver(model, mesh, structure, opts.hourglass, opts.erosion_mass,
-                       opts.erosion_min_length)
+                       opts.erosion_min_length, opts.mass_scaling)
     dt = solver.stable_dt(state, case.time.cfl, float(np.abs(state.velocity).max()) + 1e-3)
     solver.initialize(state, control, dt)
     return model, state, control, structure, solver, dt

@@ -16,7 +16,7 @@ ENERGY_COLUMNS = ("time", "kinetic", "internal", "plastic_work", "contact_work",
 # taken off the nodes (erosion_mass = "remove"), stress work of the eroded elements, kinetic
 # energy of the removed mass
 FEM_ENERGY_COLUMNS = ("hourglass_energy", "eroded_mass", "removed_mass", "eroded_energy",
-                      "eroded_kinetic")
+                      "eroded_kinetic", "added_mass", "scaling_kinetic")
 
 
 class RowWriter:

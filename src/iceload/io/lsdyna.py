@@ -244,6 +244,20 @@ def unmatched_options(case, sph: bool) -> list[str]:
     return out
 
 
+def _dt2ms(inp: DeckInput) -> float:
+    """DT2MS of *CONTROL_TIMESTEP: method.fem.mass_scaling f as LS-DYNA's selective mass
+    scaling (DT2MS < 0: mass only on the solids whose step l / c is below |DT2MS|), the step
+    of an element of length f dx: -f dx / c, c the ice's P-wave speed. 0 (off) otherwise."""
+    f = inp.case.method.fem.mass_scaling
+    if inp.is_sph or f <= 0.0:
+        return 0.0
+    mat = inp.case.ice.material
+    E, nu = mat.youngs_modulus, mat.poisson_ratio
+    # the P-wave speed LS-DYNA's solid step uses (io sits beside constitutive, not above it)
+    c = math.sqrt(E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu) * mat.density))
+    return -f * inp.case.ice.spacing / c
+
+
 def _controls(inp: DeckInput) -> list[str]:
     case = inp.case
     m = case.method
@@ -252,7 +266,7 @@ def _controls(inp: DeckInput) -> list[str]:
            _card(case.time.end, case.time.max_steps, 0.0, 0.0, 0.0),
            "*CONTROL_TIMESTEP",
            _names("dtinit", "tssfac", "isdo", "tslimt", "dt2ms", "lctm", "erode", "ms1st"),
-           _card(0.0, case.time.cfl, 0, 0.0, 0.0, 0, 0, 0),
+           _card(0.0, case.time.cfl, 0, 0.0, _dt2ms(inp), 0, 0, 0),
            "*CONTROL_BULK_VISCOSITY",
            _names("q1", "q2", "type"),
            _card(m.viscosity_beta, m.viscosity_alpha, 1),

@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .._version import __version__
-from ..config.loader import apply_overrides, case_to_toml, validate_case, with_overrides
+from ..config.loader import apply_overrides, run_identity, validate_case, with_overrides
 from ..config.schema import CaseConfig
 from ..errors import CaseError
 
@@ -235,8 +235,9 @@ RESUME_KEYS = ("time.end", "time.max_steps", "time.checkpoint_interval")
 
 
 def _neutral(case: CaseConfig) -> str:
-    """The case's TOML with the keys a resume may change set to fixed values."""
-    return case_to_toml(with_overrides(case, {"time.end": 1.0, "time.max_steps": 0,
+    """The run's identity (config.loader.run_identity) with the keys a resume may change set
+    to fixed values."""
+    return run_identity(with_overrides(case, {"time.end": 1.0, "time.max_steps": 0,
                                               "time.checkpoint_interval": 0.0}))
 
 

@@ -249,10 +249,11 @@ def sensitivity_plan(names, outcomes, overrides=None) -> list[RunSpec]:
 def reusable(spec: RunSpec, run_dir: Path):
     """The finished summary of this exact run in ``run_dir``, or None. The run's case.toml
     is resolved again (keys added since it was written take their defaults) and compared with
-    the spec's resolved case; its summary and outputs must match the checksums the run
+    the spec's resolved case (config.loader.run_identity: other methods' option tables do not
+    count); its summary and outputs must match the checksums the run
     recorded (a hand-edited summary.json or loads.csv is run again) and its iceload version
     this one."""
-    from ..config.loader import case_to_toml, load_case
+    from ..config.loader import load_case, run_identity
     from ..simulation.run_folder import check_seal
     toml = run_dir / "case.toml"
     if not toml.exists():
@@ -261,7 +262,7 @@ def reusable(spec: RunSpec, run_dir: Path):
     if data is None or data.get("status") != "completed":
         return None
     try:
-        same = case_to_toml(load_case(str(toml))) == case_to_toml(spec.case())
+        same = run_identity(load_case(str(toml))) == run_identity(spec.case())
     except Exception:
         return None
     return data if same else None
