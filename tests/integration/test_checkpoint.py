@@ -77,6 +77,19 @@ def test_half_model_resumes_exactly(method, tmp_path):
                      tmp_path, stop_at=600)
 
 
+def test_fem_mass_scaling_resumes_exactly(tmp_path):
+    """The added masses (solver and nodal) come back: a floor of 0.95 dx scales the elements
+    the crushing has shortened by the stop."""
+    r = _stop_and_resume("demo", {**SMALL, "method.name": "fem",
+                                  "method.fem.mass_scaling": 0.95}, tmp_path, stop_at=900)
+    import csv
+    with open(tmp_path / "part" / "energy.csv") as f:
+        rows = list(csv.DictReader(f))
+    before = [float(row["added_mass"]) for row in rows
+              if float(row["time"]) <= r.summary["resumed_at"][0]]
+    assert before[-1] > 0.0                     # mass had been added when the run stopped
+
+
 def test_beam_column_with_add_ons_resumes_exactly(tmp_path):
     """The beam's own state and the add-on mesh's face and panel records (the pyramids'
     tips lie half a spacing off the lattice: first contact at 0.07 s)."""

@@ -9,8 +9,8 @@ dictionaries and objects they hold (a method's ``State.own`` fields). Not saved:
 properties: rebuilt from the case), pydantic sections, objects of other packages (meshes,
 files), tuples holding arrays (caches such as the beam's factorisation, recomputed), and what
 a class names in ``CHECKPOINT_EXCLUDE`` (constant geometry, back references). One array that
-lives in the frozen ``Model`` changes during FEM runs with erosion (the nodal masses) and is
-saved by name (``model.mass``).
+lives in the frozen ``Model`` changes during FEM runs with erosion or mass scaling (the nodal
+masses) and is saved by name (``model.mass``).
 
 Restore walks the checkpoint's entries into a freshly built run of the same case: an array
 of the same shape and type is copied in place (every alias of it keeps seeing it), one of
