@@ -231,24 +231,20 @@ def test_each_method_has_its_own_options_table_and_the_flat_keys_still_work(tmp_
         load_case("demo", {"method.mls_ql": 0.02, "method.mls.ql": 0.03})
 
 
-def test_run_identity_ignores_only_the_options_of_methods_not_run():
+@pytest.mark.parametrize("name, key, value, same", [
+    ("symmetric", "method.fem.mass_scaling", 0.9, True),
+    ("symmetric", "method.mls.ql", 0.05, True),
+    ("fem", "method.symmetric.crushed_stabilization", 0.5, True),
+    ("mls", "method.total_lagrangian.stabilization", 0.3, True),
+    ("fem", "method.fem.mass_scaling", 0.9, False),
+    ("mls", "method.mls.ql", 0.05, False),
+    ("symmetric", "method.symmetric.crushed_stabilization", 0.5, False),
+    ("symmetric", "time.cfl", 0.45, False)])
+def test_run_identity_ignores_only_the_options_of_methods_not_run(name, key, value, same):
     """Two cases are the same run when they differ only in another method's option table
     (nothing in an SPH run reads [method.fem]); the method's own table, or any other key,
     makes them different runs."""
     from iceload.config.loader import run_identity
-    same = [("symmetric", "method.fem.mass_scaling", 0.9),
-            ("symmetric", "method.mls.ql", 0.05),
-            ("fem", "method.symmetric.crushed_stabilization", 0.5),
-            ("mls", "method.total_lagrangian.stabilization", 0.3)]
-    for name, key, value in same:
-        base = iceload.load_case("demo", {"method.name": name})
-        assert run_identity(iceload.load_case("demo", {"method.name": name, key: value})) \
-            == run_identity(base), key
-    differ = [("fem", "method.fem.mass_scaling", 0.9),
-              ("mls", "method.mls.ql", 0.05),
-              ("symmetric", "method.symmetric.crushed_stabilization", 0.5),
-              ("symmetric", "time.cfl", 0.45)]
-    for name, key, value in differ:
-        base = iceload.load_case("demo", {"method.name": name})
-        assert run_identity(iceload.load_case("demo", {"method.name": name, key: value})) \
-            != run_identity(base), key
+    base = run_identity(iceload.load_case("demo", {"method.name": name}))
+    other = run_identity(iceload.load_case("demo", {"method.name": name, key: value}))
+    assert (other == base) is same
