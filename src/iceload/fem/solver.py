@@ -84,7 +84,8 @@ class FEMSolver(PointKinematics):
         # selective mass scaling: the shortest element length the step is set by (0: off)
         self.mass_scaling = float(mass_scaling)
         self.scaling_length = self.mass_scaling * float(mesh.spacing)
-        self.added_mass = np.zeros(ne)   # kg per element (only grows)
+        # kg per element on the nodes (only grows; zeroed when erosion removes the element)
+        self.added_mass = np.zeros(ne)
         self.scaling_kinetic = 0.0       # J of kinetic energy the added mass took (momentum kept)
         self.hg_power = np.zeros(ne)
         self.bulk_power = np.zeros(ne)
@@ -160,10 +161,11 @@ class FEMSolver(PointKinematics):
             self.eroded_mass_element += float(ex.mass[new].sum())
             self.eroded_energy += float(ex.stress_work[new].sum())
             if self.remove_mass:
-                # an eroded element's added mass goes with its own
-                emass = ex.mass + self.added_mass if self.mass_scaling > 0.0 else ex.mass
-                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded, emass,
+                # an eroded element's added mass (mass scaling) goes with its own
+                dm, de = remove_eroded_mass(mesh.conn, self.newly_eroded,
+                                            ex.mass + self.added_mass,
                                             state.velocity, m.mass, self._floor)
+                self.added_mass[new] = 0.0
                 self.removed_mass += dm
                 self.eroded_kinetic += de
         if self.mass_scaling > 0.0:
@@ -217,7 +219,7 @@ class FEMSolver(PointKinematics):
                           "removed_mass": self.removed_mass,
                           "eroded_energy": self.eroded_energy,
                           "eroded_kinetic": self.eroded_kinetic,
-                          "added_mass": self.added_mass_now(state),
+                          "added_mass": float(self.added_mass.sum()),
                           "scaling_kinetic": self.scaling_kinetic}}
 
     def vtk_cells(self, state):
@@ -245,6 +247,7 @@ class FEMSolver(PointKinematics):
     def summary(self, state) -> dict:
         ex = state.own
         total_mass = max(float(ex.mass.sum()), 1e-300)
+        added = float(self.added_mass.sum())
         return {"elements": self.mesh.num_elements, "nodes": self.mesh.num_nodes,
                 "eroded_elements": self.eroded_elements,
                 "failed_elements": int(ex.failed.sum()),
@@ -258,15 +261,9 @@ class FEMSolver(PointKinematics):
                 "bulk_viscosity_energy": self.bulk_viscosity_energy,
                 "hourglass_coefficient": self.hourglass,
                 "mass_scaling": self.mass_scaling,
-                "added_mass": self.added_mass_now(state),
-                "added_mass_fraction": self.added_mass_now(state) / total_mass,
+                "added_mass": added,
+                "added_mass_fraction": added / total_mass,
                 "scaling_kinetic_energy": self.scaling_kinetic}
-
-    def added_mass_now(self, state) -> float:
-        """kg the mass scaling has put on the nodes (less what left with removed elements)."""
-        if self.remove_mass:
-            return float(self.added_mass[state.own.eroded == 0].sum())
-        return float(self.added_mass.sum())
 
 
 def make_fem_solver(case, centres=None, boundary=None, velocity=None):

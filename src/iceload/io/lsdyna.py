@@ -80,6 +80,7 @@ class DeckInput:
     surface_faces: np.ndarray      # (F, 3) its triangles, counter-clockwise seen from outside
     ramp: np.ndarray               # (k, 2) time and factor of the drift velocity (ramp_points)
     removed: int = 0               # lattice cells removed where the structure overlaps the ice
+    sound_speed: float = 0.0       # m/s, the ice's P-wave speed (the model's material)
 
     @property
     def is_sph(self) -> bool:
@@ -123,7 +124,8 @@ def deck_input(case, model, control, structure, mesh=None) -> DeckInput:
                      surface_vertices=np.asarray(surface.vertices, dtype=np.float64),
                      surface_faces=np.asarray(surface.faces, dtype=np.int64),
                      ramp=ramp_points(case, control),
-                     removed=int(getattr(model, "removed_at_start", 0)))
+                     removed=int(getattr(model, "removed_at_start", 0)),
+                     sound_speed=float(model.material.sound_speed))
 
 
 def write_deck(inp: DeckInput, path) -> Path:
@@ -251,11 +253,7 @@ def _dt2ms(inp: DeckInput) -> float:
     f = inp.case.method.fem.mass_scaling
     if inp.is_sph or f <= 0.0:
         return 0.0
-    mat = inp.case.ice.material
-    E, nu = mat.youngs_modulus, mat.poisson_ratio
-    # the P-wave speed LS-DYNA's solid step uses (io sits beside constitutive, not above it)
-    c = math.sqrt(E * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu) * mat.density))
-    return -f * inp.case.ice.spacing / c
+    return -f * inp.case.ice.spacing / inp.sound_speed
 
 
 def _controls(inp: DeckInput) -> list[str]:
