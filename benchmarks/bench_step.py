@@ -59,7 +59,7 @@ def profile(model, state, control, form, solver, dt, steps):
                                       solver._kick(state, control.drift_velocity, 0.5 * dt, False)))
     sl = form.support
     clock("support list fill", lambda: fill_support_list(
-        state.position, nl.offsets, nl.indices, skip, sl.radius, sl.tie_lo, sl.tie_hi,
+        state.position, nl.offsets, nl.indices, skip, skip, sl.radius, sl.tie_lo, sl.tie_hi,
         sl.positive, sl.pair_j, sl.pair_n, sl.tie_n))
     clock("neighbor rebuild", lambda: solver.search.allocate(state.position))
     return out

@@ -72,6 +72,29 @@ def test_mirror_ghosts_are_the_reflected_sources():
     assert set(near) <= set(src)
 
 
+@pytest.mark.parametrize("method", ["symmetric", "total_lagrangian", "mls"])
+def test_the_mirror_particles_are_neighbours_but_form_no_sums_of_their_own(method):
+    """The ghosts' rows get no pairs (their sums would lack the neighbours beyond the band;
+    sync fills them), while the real particles next to the plane have ghosts among theirs:
+    the exactness above holds with the ghosts' own sums left out."""
+    case = iceload.load_case("demo", {**SMALL, "method.name": method, "case.symmetry": "xz"})
+    model, state, control, structure, solver = build_solver(case)
+    dt = solver.stable_dt(state, case.time.cfl, 1.5)
+    solver.initialize(state, control, dt)
+    for _ in range(3):
+        solver.step(state, control, dt)
+    plane, support = solver.plane, solver.formulation.support
+    n, g = plane.n, plane.num_ghosts
+    assert solver.formulation.model.mirror_rows == g > 0
+    assert (support.pair_n[n:] == 0).all() and (support.tie_n[n:] == 0).all()
+    offsets = (solver.formulation.bonds if method == "total_lagrangian"
+               else solver.nlist).offsets
+    ghost_neighbours = [(support.pair_j[offsets[i]:offsets[i] + support.pair_n[i]] >= n).sum()
+                        for i in range(n)]
+    near = state.position[:, 1] < 0.5 * model.sph.support
+    assert min(np.array(ghost_neighbours)[near]) > 0
+
+
 @pytest.mark.parametrize("overrides, words", [
     ({"structure.shape": "pyramids", "structure.pyramids.phase": 10.0}, "not symmetric"),
     ({"ice.width": 3.25}, "odd number"),

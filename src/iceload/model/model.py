@@ -59,6 +59,9 @@ class Model:
     removed_at_start: int = 0    # lattice particles removed inside the structure at t = 0
     sph: SPHSettings | None = None   # the kernel's settings; None for FEM's nodes
     symmetry: bool = False       # the half y > 0 of a case symmetric about y = 0 (case.symmetry)
+    # the formulation's model of a half (sph/symmetry.py): its last mirror_rows particles are
+    # mirror images, whose own pair sums the passes do not form (sync fills their rows)
+    mirror_rows: int = 0
 
     @property
     def num_particles(self) -> int:

@@ -35,18 +35,20 @@ SUPPORT_TIE = 1e-9         # relative half-width of the band at the support left
 
 
 @njit(cache=True, parallel=True)
-def fill_support_list(x, offsets, indices, skip, radius, tie_lo, tie_hi, positive, pair_j,
-                      pair_n, tie_n):
+def fill_support_list(x, offsets, indices, skip, rows_skip, radius, tie_lo, tie_hi, positive,
+                      pair_j, pair_n, tie_n):
     """pair_j/pair_n of every particle i: the Verlet entries j with |x_i - x_j| < radius, j not
     skipped (and r > 0 if ``positive``), except those with tie_lo <= r < tie_hi; these are put
-    at the end of i's slots, tie_n[i] of them. None for a skipped i."""
+    at the end of i's slots, tie_n[i] of them. None for an i in ``rows_skip`` (the skipped
+    particles and, with a symmetry plane, the mirror particles, whose own sums are not
+    formed)."""
     r2max = radius * radius
     r2lo = tie_lo * tie_lo
     r2hi = tie_hi * tie_hi
     for i in prange(x.shape[0]):
         k = offsets[i]
         t = offsets[i + 1]
-        if not skip[i]:
+        if not rows_skip[i]:
             xi0 = x[i, 0]
             xi1 = x[i, 1]
             xi2 = x[i, 2]
@@ -123,7 +125,12 @@ class SupportList:
         self._indices = None          # the Verlet list's index array of the last build
         self._skip = np.zeros(num_particles, dtype=np.uint8)   # skip mask of the last build
 
-    def update(self, x, nlist, skip):
+    def update(self, x, nlist, skip, rows_skip=None):
+        """``skip``: the particles out of the sums, as neighbours and as rows; ``rows_skip``
+        (default ``skip``): the rows that get no pairs, ``skip`` and the mirror particles of a
+        symmetry plane (sph/symmetry.row_mask; it changes only where ``skip`` does)."""
+        if rows_skip is None:
+            rows_skip = skip
         skip_changed = _mask_changed(skip, self._skip)
         if (nlist.indices is not self._indices or skip_changed
                 or (self.moving and max_displacement(x, self.reference_position)
@@ -133,8 +140,9 @@ class SupportList:
             need = nlist.indices.shape[0]
             if self.pair_j.shape[0] < need:
                 self.pair_j = np.empty(int(need * 1.25) + 16, dtype=np.int32)
-            fill_support_list(x, nlist.offsets, nlist.indices, skip, self.radius, self.tie_lo,
-                              self.tie_hi, self.positive, self.pair_j, self.pair_n, self.tie_n)
+            fill_support_list(x, nlist.offsets, nlist.indices, skip, rows_skip, self.radius,
+                              self.tie_lo, self.tie_hi, self.positive, self.pair_j, self.pair_n,
+                              self.tie_n)
             self.ties = int(self.tie_n.sum())
             self.reference_position[:] = x
             self._indices = nlist.indices

@@ -18,10 +18,12 @@ every field is the source's reflected (y -> -y):
 The ghosts are the last rows of the formulation's arrays (``MirrorPlane.ext``, a State of
 N + G rows); the run's State holds views of the first N, so the kick, the drift, the
 contact, the outputs and the checkpoints see the real particles only and nothing is copied
-for them. The formulation runs its passes over all N + G rows (its neighbour and support
-lists include the ghosts) and calls ``sync(state)`` after each pass whose per-particle
-results a later pass reads at neighbours (the ghosts' own sums lack the neighbours beyond
-the band; sync replaces them with their sources' reflected). The whole model and the half
+for them. The formulation's neighbour and support lists include the ghosts as neighbours;
+the passes do not form the ghosts' own sums, which would lack the neighbours beyond the band
+(``rows_mask``: a ghost's row gets no pairs and is skipped as a row, not as a neighbour).
+The formulation calls ``sync(state)`` after each pass whose per-particle results a later
+pass reads at neighbours: sync fills the ghosts' rows with their sources' reflected. The
+whole model and the half
 with its ghosts then form the same sums for every real particle, to round-off (the order of
 the terms differs; tests/unit/test_symmetry.py).
 
@@ -129,7 +131,8 @@ class MirrorPlane:
             position0=np.ascontiguousarray(np.concatenate([model.position0,
                                                            model.position0[src] * _VECTOR])),
             mass=np.ascontiguousarray(np.concatenate([model.mass, model.mass[src]])),
-            boundary=np.ascontiguousarray(np.concatenate([model.boundary, model.boundary[src]])))
+            boundary=np.ascontiguousarray(np.concatenate([model.boundary, model.boundary[src]])),
+            mirror_rows=int(src.size))
         self.ext = None
         self.state = None
         self._arrays = []
@@ -219,6 +222,20 @@ class MirrorPlane:
         self.ext.t = self.state.t
         self.ext.step = self.state.step
         self.mirror()
+
+
+def rows_mask(model, skip, out):
+    """The rows whose pair sums a pass forms, as a skip mask: ``skip`` and the model's mirror
+    particles (its last ``model.mirror_rows`` rows; their sums, which would lack the neighbours
+    beyond the band, are not formed: sync fills their rows from their sources). ``skip``
+    itself without a symmetry plane; else ``out`` (N + G, uint8) filled."""
+    g = model.mirror_rows
+    if g == 0:
+        return skip
+    n = out.shape[0] - g
+    out[:n] = skip[:n]
+    out[n:] = 1
+    return out
 
 
 def no_sync(state) -> None:

@@ -48,7 +48,7 @@ from ..mls_loops import (mls_deformation_pass, mls_density_pass, mls_force_pass,
                          mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..support import SupportList
-from ..symmetry import no_sync
+from ..symmetry import no_sync, rows_mask
 
 
 
@@ -85,6 +85,7 @@ class MLSFormulation:
         self.stab_coef = self.stabilization * self.youngs_modulus * self.tau
         self._no_skip = np.zeros(model.num_particles, dtype=np.uint8)
         self._rubble = np.zeros(model.num_particles, dtype=np.uint8)
+        self._rows = np.zeros(model.num_particles, dtype=np.uint8)   # sph/symmetry.rows_mask
         self.support = SupportList(model.num_particles, model.sph.support, model.sph.h,
                                    positive=False)
 
@@ -118,8 +119,9 @@ class MLSFormulation:
         np.divide(m.mass, state.density, out=vol0)
         minv = ex.minv
         Q = ex.force_tensor
-        pair_j, pair_n = self.support.update(state.position, nlist, skip)
-        start = Particles(state.position, state.velocity, m.mass, state.density, vol0, skip)
+        rows = rows_mask(m, skip, self._rows)
+        pair_j, pair_n = self.support.update(state.position, nlist, skip, rows)
+        start = Particles(state.position, state.velocity, m.mass, state.density, vol0, rows)
         pairs = Pairs(nlist.offsets, pair_j, pair_n)
         kern = m.sph.kernel_record
         law = m.law_record
@@ -129,7 +131,7 @@ class MLSFormulation:
         self.sync(state)
         mls_density_pass(state.velocity_gradient, m.mass, state.density, dt, state.volume)
         current = Particles(state.position, state.velocity, m.mass, state.density,
-                            state.volume, skip)
+                            state.volume, rows)
         mls_stabilization_pass(current, state.velocity_gradient, state.stress, pairs, kern, law,
                                m.viscosity_record, self.stab_coef,
                                Stabilization(Q, state.acceleration, state.visc_power))

@@ -26,7 +26,7 @@ from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_
                      momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..support import SupportList
-from ..symmetry import no_sync
+from ..symmetry import no_sync, rows_mask
 
 
 class SymmetricRenormalized:
@@ -44,6 +44,7 @@ class SymmetricRenormalized:
         self.model = model
         n = model.num_particles
         self._skip = np.zeros(n, dtype=np.uint8)
+        self._rows = np.zeros(n, dtype=np.uint8)   # rows_mask's (sph/symmetry.py)
         self.support = SupportList(n, model.sph.support, model.sph.h)
         self.volume_stress = np.zeros((n, 3, 3))   # P_i = V_i sigma_i C_i
         mat = model.material
@@ -79,10 +80,11 @@ class SymmetricRenormalized:
         if m.sph.artificial_stress > 0.0:
             artificial_stress_pass(state.stress, state.density, m.sph.artificial_stress,
                                    state.art_stress)
-        pair_j, pair_n = self.support.update(state.position, nlist, skip)
+        rows = rows_mask(m, skip, self._rows)
+        pair_j, pair_n = self.support.update(state.position, nlist, skip, rows)
         np.divide(m.mass, state.density, out=state.volume)   # start-of-step V = m / rho
         pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
-                        skip)
+                        rows)
         pairs = Pairs(nlist.offsets, pair_j, pair_n)
         kern = m.sph.kernel_record
         law = m.law_record

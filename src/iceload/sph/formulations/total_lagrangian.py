@@ -69,7 +69,7 @@ from ...neighbors.verlet import VerletSearch
 from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOut
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
-from ..symmetry import no_sync
+from ..symmetry import no_sync, rows_mask
 from ..tl_loops import tl_deformation_pass, tl_force_pass
 
 J_MIN = 0.1
@@ -115,6 +115,7 @@ class TotalLagrangian:
         n = model.num_particles
         self._skip = np.zeros(n, dtype=np.uint8)
         self._rubble = np.zeros(n, dtype=np.uint8)
+        self._rows = np.zeros(n, dtype=np.uint8)   # rows_mask's (sph/symmetry.py)
         self._hg_power = np.zeros(n)
         self._hg_on = np.zeros(n)
 
@@ -153,9 +154,10 @@ class TotalLagrangian:
         ex = state.own
         skip = self.skip_mask(state)
         b = self.bonds
-        pair_j, pair_n = self.support.update(self.reference, b, skip)
+        rows = rows_mask(m, skip, self._rows)
+        pair_j, pair_n = self.support.update(self.reference, b, skip, rows)
         pts = Particles(state.position, state.velocity, m.mass, state.density, state.volume,
-                        skip)
+                        rows)
         pairs = Pairs(b.offsets, pair_j, pair_n)
         kern = m.sph.kernel_record
         law = m.law_record
