@@ -184,3 +184,30 @@ def test_a_load_still_building_up_is_flagged_and_a_steady_one_is_not():
     assert drift and m2 - m1 == pytest.approx(0.5e6, rel=0.1)
     tt, ii = _impulse(2.0e6 + noise, dt)
     assert halves(tt, ii, 0.0, n * dt)[1] is False
+
+
+def test_a_reaction_vibrating_through_zero_is_not_rectified():
+    """An elastic column's clamp reaction carries the column's vibration: 2 MN of ice load in
+    x under a 5 MN ringing at 500 Hz (through zero, as the clamp's can) and a lateral load
+    swinging +-1 MN at 30 Hz. The steady mean is the resultant of the means, 2 MN; the time
+    mean of |F_h| would be about 3.6 MN. The halves are the mean's, and the filtered spread
+    is that of the 20 ms mean of the ringing, small."""
+    h = LoadHistory(0.02, 0.1, 0.0)
+    dt = 1e-5
+    steps = int(round(1.0 / dt))
+    for k in range(1, steps + 1):
+        t = k * dt
+        fx = 2.0e6 + 5.0e6 * math.sin(2.0 * math.pi * 500.0 * t)
+        fy = 1.0e6 * math.sin(2.0 * math.pi * 30.0 * t)
+        h.record(t, dt, np.array([fx, fy, 0, 0, 0, 0]), 0.0, 0.0, 0.0)
+    fig = h.figures(lambda t: 0.0, None)
+    a, b = fig["steady_window"]
+    assert a == pytest.approx(0.1, abs=1e-4) and b == pytest.approx(1.0)
+    assert fig["mean_horizontal_force"] == pytest.approx(2.0e6, rel=2e-3)
+    assert fig["steady_halves"] == pytest.approx([2.0e6, 2.0e6], rel=5e-3)
+    assert not fig["steady_drift"]
+    assert fig["std_horizontal_force"] < 0.05e6
+    # the mean of the per-step magnitude, which the figure must not be
+    ts = np.arange(1, steps + 1) * dt
+    mag = np.hypot(2.0e6 + 5.0e6 * np.sin(2e3 * np.pi * ts), 1.0e6 * np.sin(60 * np.pi * ts))
+    assert mag[ts > 0.1].mean() > 3.0e6

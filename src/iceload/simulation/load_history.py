@@ -15,8 +15,13 @@ with ``time.output_interval`` (a peak read off 0.5 ms rows was 23 times the one 
 - the **steady part** starts once the drive has pushed the ice edge so far into the
   structure's waterline section that the nominal contact width (the section's extent across
   the drift within the indented depth) reaches 90 % of the section's full width, and not
-  before t_s; its mean horizontal load (the time mean of the per-step resultant) is
-  ``mean_horizontal_force``. When the width is not reached within the run, the steady part is
+  before t_s; its mean horizontal load ``mean_horizontal_force`` is the resultant of the
+  time means of Fx and Fy over it (exact, from the impulses). Not the time mean of the
+  per-step |F_h|: an elastic column's clamp reaction carries the column's vibration, and
+  where that swings through zero (a whole model with lateral loads: pyramids turned 11.25
+  degrees to the drift, MLS, 0.25 m) the mean of |F_h| rectified it into 2.86 MN against a
+  mean Fx of 0.20 MN. Its spread, standard error and halves are those of the load along the
+  mean's direction. When the width is not reached within the run, the steady part is
   the whole run after t_s and ``steady_basis`` says so; so it is when the width is reached
   so late that less than MIN_STEADY (a fifth) of the run after t_s would be left;
 - the **uncertainty of the steady mean** ``mean_horizontal_force_stderr``: crushing loads
@@ -290,22 +295,26 @@ class LoadHistory:
         out["steady_window"] = [t0, t1]
         out["steady_basis"] = basis
         if t1 > t0:
-            i0 = np.interp(t0, t, d[:, 3])
             ic0 = np.interp(t0, t, d[:, 4])
-            ix0 = np.interp(t0, t, d[:, 1])
-            mean_h = (d[-1, 3] - i0) / (t1 - t0)
-            mean_x = (d[-1, 1] - ix0) / (t1 - t0)
+            mean_x = (d[-1, 1] - np.interp(t0, t, d[:, 1])) / (t1 - t0)
+            mean_y = (d[-1, 2] - np.interp(t0, t, d[:, 2])) / (t1 - t0)
+            # the load along its mean direction: the steady mean is the resultant of the
+            # time means of Fx and Fy, not the time mean of |F_h| (which rectifies a reaction
+            # that vibrates through zero: an elastic column's clamp, module docstring)
+            mean_h = math.hypot(mean_x, mean_y)
+            ex, ey = (mean_x / mean_h, mean_y / mean_h) if mean_h > 0.0 else (1.0, 0.0)
+            along = ex * d[:, 1] + ey * d[:, 2]
             out["mean_horizontal_force"] = float(mean_h)
             out["crushed_load_fraction"] = float((d[-1, 4] - ic0) / (t1 - t0) / mean_x) \
                 if abs(mean_x) > 0.0 else None
             steady = t >= t0
             out["peak_steady"] = float(fh[steady].max())
-            out["std_horizontal_force"] = float(fh[steady].std())
-            err, tau_s, n_ind = mean_uncertainty(t, d[:, 3], t0, t1, UNCERTAINTY_BIN)
+            out["std_horizontal_force"] = float((ex * fx + ey * fy)[steady].std())
+            err, tau_s, n_ind = mean_uncertainty(t, along, t0, t1, UNCERTAINTY_BIN)
             out["mean_horizontal_force_stderr"] = err
             out["load_correlation_time_s"] = tau_s
             out["steady_independent_samples"] = n_ind
-            out["steady_halves"], out["steady_drift"] = halves(t, d[:, 3], t0, t1)
+            out["steady_halves"], out["steady_drift"] = halves(t, along, t0, t1)
         else:
             out.update(mean_horizontal_force=0.0, crushed_load_fraction=None, peak_steady=0.0,
                        std_horizontal_force=0.0, mean_horizontal_force_stderr=None,
