@@ -17,7 +17,8 @@ SUMMARY_KEYS = ["case", "method", "particles", "steps", "dt", "wall_time_s", "pe
                 "peak_horizontal_force", "time_of_peak", "mean_horizontal_force",
                 "failed_fraction", "energy_balance_error", "version",
                 "peak_horizontal_force_unfiltered", "peak_first_contact", "steady_window",
-                "crushed_load_fraction", "max_out_of_plane_speed", "load_filter"]
+                "crushed_load_fraction", "max_out_of_plane_speed", "load_filter", "max_speed",
+                "time_of_max_speed"]
 
 
 def _check_outputs(out):

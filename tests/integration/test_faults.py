@@ -233,3 +233,19 @@ def test_unstable_time_step_factors_are_refused_and_untested_ones_warn(capsys):
 def test_a_warned_setting_is_kept_in_the_summary(tmp_path):
     r = iceload.run(iceload.load_case("demo", {**SHORT, "time.cfl": 0.75}), tmp_path / "w")
     assert any("time.cfl = 0.75" in w for w in r.summary["warnings"])
+
+
+def test_a_particle_thrown_off_is_warned_of():
+    """The ring at 0.125 m (symmetric, half model) shot two crushed particles out at 205 m/s
+    at t = 0.917 s, 137 times the 1.5 m/s drift (docs/faults.md): the run completed with a
+    1.5 % energy error and said nothing. Now the summary keeps the run's largest particle speed
+    and warns above 20 times the drift (and 10 m/s); the crushing's own ejecta (up to 13 m/s
+    out of plane in the study runs) do not trip it."""
+    from iceload.simulation.runner import _warnings
+    thrown = _warnings({"max_speed": 205.0, "time_of_max_speed": 0.917,
+                        "energy_balance_error": 0.0135}, 1.5)
+    assert any("205 m/s" in w and "137 times the drift" in w and "1.35%" in w for w in thrown)
+    assert not any("times the drift" in w
+                   for w in _warnings({"max_speed": 13.0, "energy_balance_error": 2e-4}, 1.5))
+    # a slow drift: the floor, not 20 times 0.1 m/s, is the bound
+    assert not any("times the drift" in w for w in _warnings({"max_speed": 5.0}, 0.1))

@@ -156,6 +156,8 @@ class _Loop:
     wall_before: float = 0.0          # wall time of the run before its last resume (s)
     dt0: float = 0.0
     resumed_at: list = field(default_factory=list)   # t of each checkpoint resumed from
+    max_speed: float = 0.0            # the largest particle speed of the run so far (m/s)
+    max_speed_time: float = 0.0       # ... and when (s)
 
 
 def build_solver(case: CaseConfig):
@@ -274,6 +276,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                 stop_checkpoint = True
                 break
             vmax = max_speed(state.velocity)
+            if vmax > loop.max_speed:
+                loop.max_speed, loop.max_speed_time = vmax, state.t
             dt_stable = solver.stable_dt(state, cfl, vmax)
             check_step(model, state, vmax, dt_stable, dt0)
             if state.step % CHECK_EVERY == 0:
@@ -347,11 +351,14 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                        references, status, message)
     summary.update(pressure.summary())
     summary["resumed_at"] = list(loop.resumed_at)
+    summary["max_speed"] = loop.max_speed
+    summary["time_of_max_speed"] = loop.max_speed_time
     summary["threads_chosen"] = "auto" if threads is None else int(threads)
     if governor.active:
         summary.update(governor.summary())
     summary.update(solver.summary(state))    # the method's own (FEM: elements, erosion, ...)
-    summary["warnings"] = case.warnings() + _warnings(summary)
+    summary["warnings"] = case.warnings() + _warnings(
+        summary, float(np.linalg.norm(case.ice.drift_velocity)))
     write_json(out / "summary.json", seal(summary, out))
     title = f"{case.case.name} - {case.method.name}, spacing {case.ice.spacing:g} m"
     if status != "completed":
@@ -505,15 +512,29 @@ def _energy_split(energy) -> dict:
 
 
 ENERGY_WARNING = 0.05      # a balance error above this says the run is not to be trusted
+# a particle faster than this many times the drift speed (and SPEED_FLOOR m/s): ice thrown
+# off by a local instability, not by the crushing (which throws pieces at up to ~9 times the
+# drift in the 0.125 m study: max_out_of_plane_speed)
+SPEED_WARNING = 20.0
+SPEED_FLOOR = 10.0
 
 
-def _warnings(summary) -> list:
-    """Plain-language warnings about the figures (the run may still have completed)."""
+def _warnings(summary, drift_speed: float = 0.0) -> list:
+    """Plain-language warnings about the figures (the run may still have completed);
+    ``drift_speed`` (m/s): the ice's, the scale of the particle-speed check."""
     out = []
     err = summary.get("energy_balance_error", 0.0)
     if err > ENERGY_WARNING:
         out.append(f"energy balance error {err:.1%} (> {ENERGY_WARNING:.0%}): a local "
                    "numerical instability; the load figures are not to be trusted")
+    vmax = summary.get("max_speed", 0.0)
+    if vmax > max(SPEED_WARNING * drift_speed, SPEED_FLOOR):
+        out.append(f"a particle reached {vmax:.3g} m/s at t = "
+                   f"{summary.get('time_of_max_speed', 0.0):.4g} s, "
+                   f"{vmax / max(drift_speed, 1e-300):.0f} times the drift speed: ice thrown off "
+                   "by a local numerical instability (docs/faults.md); the loads may hold, "
+                   f"but the energy balance (error {err:.2%}) and the frames should be checked, "
+                   "and a longer run may stop when the particle leaves the domain")
     if summary.get("steady_drift"):
         m1, m2 = summary["steady_halves"]
         out.append(f"the load drifts within the steady window ({m1 / 1e6:.3f} MN over its first "
