@@ -28,6 +28,8 @@ SMOKE = {
     "bench_startup.py": ["--steps", "2", "--smoke"],
     "bench_step.py": ["--steps", "2", "--sizes", "6", "--profile-size", "6"],
     "bench_threads.py": ["--steps", "1", "--rounds", "1"],
+    "bench_symmetry.py": ["--spacing", "0.25", "--advance", "2", "--steps", "1", "--rounds", "1",
+                          "--threads", "1"],
 }
 
 
