@@ -460,3 +460,57 @@ def test_crushed_stabilization_conserves_momentum_and_dissipates():
 def test_crushed_stabilization_is_zero_for_a_linear_field():
     mass, v, L, weight, T, a, p = _stabilization(5, linear=True)
     assert np.abs(a).max() < 1e-9 and np.abs(T).max() < 1e-9 and np.abs(p).max() < 1e-12
+
+
+def test_smallest_eigenvalue_of_a_symmetric_3x3_matches_numpy():
+    from iceload.sph.physics.gradient import smallest_eigenvalue_sym3
+    rng = np.random.default_rng(7)
+    cases = [np.diag([2.0, 2.0, 2.0]), np.diag([0.005, 0.364, 0.63]), np.diag([1.0, 1.0, 3.0])]
+    for _ in range(200):
+        a = rng.normal(size=(3, 3))
+        cases.append(a @ a.T * rng.uniform(1e-3, 1e3))
+    for m in cases:
+        got = smallest_eigenvalue_sym3(m[0, 0], m[1, 1], m[2, 2], m[0, 1], m[0, 2], m[1, 2])
+        want = np.linalg.eigvalsh(m)[0]
+        # near a double eigenvalue the closed form keeps about half the digits: ample for
+        # comparing the ratio with R_WELL
+        assert got == pytest.approx(want, abs=1e-7 * np.abs(m).max())
+
+
+@pytest.mark.parametrize("dim", (2, 3))
+@pytest.mark.parametrize("kernel", ("cubic", "quartic"))
+def test_solid_ice_is_well_conditioned_and_a_near_planar_cluster_is_regularised(dim, kernel):
+    """The conditioning ratio r = lambda_min(M) / (tr M / d) of every particle of a block
+    perturbed by +-0.2 spacing, faces, edges and corners included, is far above R_WELL (so
+    the correction of solid ice is M^-T exactly: the test above); the near-planar cluster
+    of the ring at 0.125 m (eigenvalues 0.005 / 0.364 / 0.63, det 0.0012 passes DET_MIN)
+    gets a correction whose entries are at most d / tr M instead of 1 / 0.005; and the
+    correction is continuous where the regularisation starts (r = R_WELL)."""
+    from iceload.sph.physics.gradient import DET_MIN, R_WELL, invert_correction
+    model, state, form, solver, rng = make_block(dim, kernel, seed=11)
+    form.internal_acceleration(state, solver.nlist, 1e-9)
+    M = np.linalg.inv(np.transpose(state.correction, (0, 2, 1)))
+    if dim == 2:
+        M = M[:, :2, :2]
+    ev = np.linalg.eigvalsh(0.5 * (M + np.transpose(M, (0, 2, 1))))
+    r = ev[:, 0] / ev.mean(axis=1)
+    assert r.min() > 3.0 * R_WELL
+    if dim == 2:
+        return
+    rot = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+    planar = rot @ np.diag([0.005, 0.364, 0.63]) @ rot.T
+    assert np.linalg.det(planar) > DET_MIN
+    C = np.zeros((3, 3))
+    invert_correction(*planar.ravel(), 3, C)
+    mean = np.trace(planar) / 3.0
+    shift = mean * (1.0 - 0.005 / mean / R_WELL) ** 2
+    assert np.abs(np.linalg.eigvalsh(C)).max() == pytest.approx(1.0 / (0.005 + shift), rel=1e-9)
+    assert np.abs(C).max() < 5.0
+    assert np.abs(np.linalg.inv(planar)).max() > 100.0      # what it was
+    # continuity at r = R_WELL: just above, M^-T; just below, within O(eps) of it
+    for eps in (1e-6, -1e-6):
+        ratio = R_WELL + eps
+        a = 2.0 * ratio / (3.0 - ratio)         # eigenvalues (a, 1, 1): r = 3 a / (a + 2)
+        m = rot @ np.diag([a, 1.0, 1.0]) @ rot.T
+        invert_correction(*m.ravel(), 3, C)
+        np.testing.assert_allclose(C, np.linalg.inv(m).T, rtol=0, atol=1e-6)

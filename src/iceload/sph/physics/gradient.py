@@ -5,20 +5,90 @@ C_i = M_i^{-T}, so that sum_j V_j (f_j - f_i) (x) C_i grad_i W_ij is exact for l
 In 2D (plane strain, z = 0) only the x-y block is inverted and C_zz = 1.
 If M is nearly singular (det below ``DET_MIN`` of its scale, e.g. an isolated fragment) the
 correction falls back to the identity (the uncorrected gradient).
+
+Ill-conditioned neighbourhoods. M = sum_j V_j |W'_ij| / r_ij (x_j - x_i) (x) (x_j - x_i) is
+symmetric and positive semi-definite; its conditioning is measured, as MLS's is
+(physics/mls.py), by the scale-free ratio
+
+    r = lambda_min(M) / (tr M / d)      (1 for an isotropic neighbourhood, 0 if degenerate).
+
+Where r < R_WELL = 0.1 the matrix inverted is M + lambda I with
+lambda = (tr M / d) (1 - r / R_WELL)^2 (C^1 at R_WELL; at r -> 0 a Tikhonov pseudo-inverse whose
+largest entry is at most d / tr M). Why: the det test alone let through a cluster of 12-14
+crushed particles nearly in one plane (the ring at 0.125 m: eigenvalues 0.005 / 0.36 / 0.63,
+det 0.0012), whose correction had entries up to 156; its stresses reached 100-157 MPa and two
+particles were shot out at 205 m/s (docs/faults.md). Solid ice is never touched: on a block
+perturbed by +-0.2 spacing every particle, faces, edges and corners included, has r of 0.4 or
+more (0.47 in 2D; tests/unit/test_sph_operators.py), the study's sheet two and four
+particles thick 0.6 or more, so linear consistency stays exact there; only thin films, lines
+and few-particle fragments lose it, to O(lambda / lambda_min).
 """
 from __future__ import annotations
+
+import math
 
 from numba import njit
 
 DET_MIN = 1.0e-3
+R_WELL = 0.1          # conditioning ratio below which M is regularised (MLS's R_WELL)
+
+
+@njit(cache=True, inline="always")
+def smallest_eigenvalue_sym3(a00, a11, a22, a01, a02, a12):
+    """The smallest eigenvalue of the symmetric 3 x 3 matrix with these entries (the
+    trigonometric closed form of the characteristic cubic)."""
+    q = (a00 + a11 + a22) / 3.0
+    p1 = a01 * a01 + a02 * a02 + a12 * a12
+    p2 = (a00 - q) ** 2 + (a11 - q) ** 2 + (a22 - q) ** 2 + 2.0 * p1
+    if p2 <= 1e-30 * (q * q + 1e-300):
+        return q
+    p = math.sqrt(p2 / 6.0)
+    b00 = (a00 - q) / p
+    b11 = (a11 - q) / p
+    b22 = (a22 - q) / p
+    b01 = a01 / p
+    b02 = a02 / p
+    b12 = a12 / p
+    half_det = 0.5 * (b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
+                      + b02 * (b01 * b12 - b11 * b02))
+    half_det = min(1.0, max(-1.0, half_det))
+    phi = math.acos(half_det) / 3.0
+    return q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0)
+
+
+@njit(cache=True, inline="always")
+def conditioning_shift(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim):
+    """lambda of the module docstring: 0 for a well-conditioned M, up to tr M / d."""
+    if dim == 2:
+        mean = 0.5 * (m00 + m11)
+        if mean <= 0.0:
+            return 0.0
+        a01 = 0.5 * (m01 + m10)
+        lam_min = 0.5 * (m00 + m11) - math.sqrt(0.25 * (m00 - m11) ** 2 + a01 * a01)
+    else:
+        mean = (m00 + m11 + m22) / 3.0
+        if mean <= 0.0:
+            return 0.0
+        lam_min = smallest_eigenvalue_sym3(m00, m11, m22, 0.5 * (m01 + m10),
+                                           0.5 * (m02 + m20), 0.5 * (m12 + m21))
+    r = max(lam_min / mean, 0.0)
+    if r >= R_WELL:
+        return 0.0
+    return mean * (1.0 - r / R_WELL) ** 2
 
 
 @njit(cache=True, inline="always")
 def invert_correction(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim, C):
-    """C <- M^{-T} for M given by its entries; returns False (and C = I) if M is degenerate."""
+    """C <- M^{-T} for M given by its entries (M + lambda I where M is ill-conditioned, module
+    docstring); returns False (and C = I) if M is degenerate."""
     for a in range(3):
         for b in range(3):
             C[a, b] = 1.0 if a == b else 0.0
+    lam = conditioning_shift(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim)
+    m00 += lam
+    m11 += lam
+    if dim != 2:
+        m22 += lam
     if dim == 2:
         det = m00 * m11 - m01 * m10
         if abs(det) < DET_MIN:
