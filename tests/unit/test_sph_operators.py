@@ -463,14 +463,14 @@ def test_crushed_stabilization_is_zero_for_a_linear_field():
 
 
 def test_smallest_eigenvalue_of_a_symmetric_3x3_matches_numpy():
-    from iceload.sph.physics.gradient import smallest_eigenvalue_sym3
+    from iceload.sph.physics.mls import sym_min_eigenvalue
     rng = np.random.default_rng(7)
     cases = [np.diag([2.0, 2.0, 2.0]), np.diag([0.005, 0.364, 0.63]), np.diag([1.0, 1.0, 3.0])]
     for _ in range(200):
         a = rng.normal(size=(3, 3))
         cases.append(a @ a.T * rng.uniform(1e-3, 1e3))
     for m in cases:
-        got = smallest_eigenvalue_sym3(m[0, 0], m[1, 1], m[2, 2], m[0, 1], m[0, 2], m[1, 2])
+        got = sym_min_eigenvalue(m[0, 0], m[0, 1], m[0, 2], m[1, 1], m[1, 2], m[2, 2], 3)
         want = np.linalg.eigvalsh(m)[0]
         # near a double eigenvalue the closed form keeps about half the digits: ample for
         # comparing the ratio with R_WELL

@@ -25,56 +25,25 @@ and few-particle fragments lose it, to O(lambda / lambda_min).
 """
 from __future__ import annotations
 
-import math
-
 from numba import njit
 
+from .mls import R_WELL, ql_lambda, sym_min_eigenvalue
+
+__all__ = ["DET_MIN", "R_WELL", "conditioning_shift", "invert_correction"]
+
 DET_MIN = 1.0e-3
-R_WELL = 0.1          # conditioning ratio below which M is regularised (MLS's R_WELL)
-
-
-@njit(cache=True, inline="always")
-def smallest_eigenvalue_sym3(a00, a11, a22, a01, a02, a12):
-    """The smallest eigenvalue of the symmetric 3 x 3 matrix with these entries (the
-    trigonometric closed form of the characteristic cubic)."""
-    q = (a00 + a11 + a22) / 3.0
-    p1 = a01 * a01 + a02 * a02 + a12 * a12
-    p2 = (a00 - q) ** 2 + (a11 - q) ** 2 + (a22 - q) ** 2 + 2.0 * p1
-    if p2 <= 1e-30 * (q * q + 1e-300):
-        return q
-    p = math.sqrt(p2 / 6.0)
-    b00 = (a00 - q) / p
-    b11 = (a11 - q) / p
-    b22 = (a22 - q) / p
-    b01 = a01 / p
-    b02 = a02 / p
-    b12 = a12 / p
-    half_det = 0.5 * (b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
-                      + b02 * (b01 * b12 - b11 * b02))
-    half_det = min(1.0, max(-1.0, half_det))
-    phi = math.acos(half_det) / 3.0
-    return q + 2.0 * p * math.cos(phi + 2.0 * math.pi / 3.0)
 
 
 @njit(cache=True, inline="always")
 def conditioning_shift(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim):
-    """lambda of the module docstring: 0 for a well-conditioned M, up to tr M / d."""
-    if dim == 2:
-        mean = 0.5 * (m00 + m11)
-        if mean <= 0.0:
-            return 0.0
-        a01 = 0.5 * (m01 + m10)
-        lam_min = 0.5 * (m00 + m11) - math.sqrt(0.25 * (m00 - m11) ** 2 + a01 * a01)
-    else:
-        mean = (m00 + m11 + m22) / 3.0
-        if mean <= 0.0:
-            return 0.0
-        lam_min = smallest_eigenvalue_sym3(m00, m11, m22, 0.5 * (m01 + m10),
-                                           0.5 * (m02 + m20), 0.5 * (m12 + m21))
-    r = max(lam_min / mean, 0.0)
-    if r >= R_WELL:
+    """lambda of the module docstring: 0 for a well-conditioned M, up to tr M / d (MLS's
+    conditioning ratio and smooth factor, physics/mls.py, with QL = 1)."""
+    tr = m00 + m11 if dim == 2 else m00 + m11 + m22
+    if tr <= 0.0:
         return 0.0
-    return mean * (1.0 - r / R_WELL) ** 2
+    lam_min = sym_min_eigenvalue(m00, 0.5 * (m01 + m10), 0.5 * (m02 + m20), m11,
+                                 0.5 * (m12 + m21), m22, dim)
+    return ql_lambda(1.0, lam_min / (tr / dim), tr, dim)
 
 
 @njit(cache=True, inline="always")
