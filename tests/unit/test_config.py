@@ -248,3 +248,45 @@ def test_run_identity_ignores_only_the_options_of_methods_not_run(name, key, val
     base = run_identity(iceload.load_case("demo", {"method.name": name}))
     other = run_identity(iceload.load_case("demo", {"method.name": name, key: value}))
     assert (other == base) is same
+
+
+def test_the_step_factor_can_be_given_per_method_and_time_cfl_wins():
+    """time.cfl_by_method gives each method its own factor where time.cfl is not given; an
+    explicit time.cfl (--set, a sweep) wins; with_overrides takes the table's factor again for
+    a changed method; the resolved case keeps the factor it ran with."""
+    from iceload.config.loader import case_to_toml, run_identity, validate_case
+    table = {"symmetric": 0.6, "mls": 0.45}
+    assert iceload.load_case("demo", {"time.cfl_by_method": table}).time.cfl == 0.6
+    mls = iceload.load_case("demo", {"time.cfl_by_method": table, "method.name": "mls"})
+    assert mls.time.cfl == 0.45
+    fem = iceload.load_case("demo", {"time.cfl_by_method": table, "method.name": "fem"})
+    assert fem.time.cfl == 0.3                      # not named: time.cfl's default
+    given = iceload.load_case("demo", {"time.cfl_by_method": table, "time.cfl": 0.2})
+    assert given.time.cfl == 0.2
+    assert mls.with_overrides({"method.name": "symmetric"}).time.cfl == 0.6
+    assert given.with_overrides({"method.name": "mls"}).time.cfl == 0.2
+    again = validate_case(tomllib.loads(case_to_toml(mls)))
+    assert again.time.cfl == 0.45 and run_identity(again) == run_identity(mls)
+    # the table's other entries do not make another run of the same factor
+    other = iceload.load_case("demo", {"time.cfl_by_method": {"mls": 0.45}, "method.name": "mls"})
+    assert run_identity(other) == run_identity(mls)
+
+
+@pytest.mark.parametrize("table, words", [
+    ({"bogus": 0.5}, ["time.cfl_by_method", "bogus"]),
+    ({"fem": 0.75}, ["time.cfl_by_method.fem", "0.75", "0.7"]),
+    ({"mls": 0.0}, ["time.cfl_by_method.mls", "0"])])
+def test_a_bad_per_method_step_factor_is_named(table, words):
+    msg = error_of({"time.cfl_by_method": table})
+    assert all(w in msg for w in words), msg
+
+
+@pytest.mark.parametrize("shape", ("smooth", "ring", "pyramids"))
+def test_the_study_cases_step_factors_are_within_what_each_method_was_measured_at(shape):
+    """The paper cases run each method at its own factor, none above the factor at which its
+    loads were measured unchanged (the registry's cfl_tested): no warning for any method."""
+    from iceload.config.methods import METHODS
+    for name, spec in METHODS.items():
+        case = iceload.load_case(f"paper-{shape}", {"method.name": name})
+        assert case.time.cfl == case.time.cfl_by_method[name] <= spec.cfl_tested
+        assert not [w for w in case.warnings() if "time.cfl" in w]

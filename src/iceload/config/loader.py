@@ -182,7 +182,8 @@ def run_identity(case: CaseConfig) -> str:
     """What makes two runs the same run (a study reusing a finished run, a checkpoint
     continuing one): the resolved case as TOML, with the option tables of the methods the case
     does not run (``[method.fem]`` for an SPH run, ``[method.mls]`` for a symmetric one; the
-    registry's ``options``) at their defaults, since nothing reads them."""
+    registry's ``options``) at their defaults, since nothing reads them, and without
+    ``time.cfl_by_method`` (``time.cfl`` is the factor the run has)."""
     from .methods import method_spec, registered
     own = _option_tables(method_spec(case.method.name))
     data = case_to_dict(case)
@@ -191,6 +192,7 @@ def run_identity(case: CaseConfig) -> str:
             section = getattr(case.method, table, None)
             if section is not None:
                 data["method"][table] = case_to_dict(type(section)())
+    data["time"].pop("cfl_by_method", None)    # time.cfl holds the factor it runs with
     return tomli_w.dumps(data)
 
 
@@ -199,5 +201,12 @@ def _option_tables(spec) -> set:
 
 
 def with_overrides(case: CaseConfig, overrides: Mapping[str, Any]) -> CaseConfig:
-    data = _resolve_paths(apply_overrides(case_to_dict(case), overrides), Path.cwd())
+    """The case with ``overrides`` applied and validated again. A step factor the case took
+    from ``time.cfl_by_method`` is taken again for the method it has after the overrides
+    (unless they set ``time.cfl``), as ``load_case`` would."""
+    data = case_to_dict(case)
+    table = case.time.cfl_by_method
+    if "time.cfl" not in overrides and table.get(case.method.name) == case.time.cfl:
+        del data["time"]["cfl"]
+    data = _resolve_paths(apply_overrides(data, overrides), Path.cwd())
     return _check_files(validate_case(data))

@@ -101,6 +101,11 @@ class TimeSection(_Section):
     cfl: float = Field(0.3, gt=0.0, le=CFL_MAX,
                        description="dt = cfl * min h/(c+|v|); stable up to 0.8 (SPH) and 0.7 "
                                    "(FEM), tested to 0.5 (docs/faults.md)")
+    cfl_by_method: dict[str, float] = Field(
+        default_factory=dict,
+        description="the step factor per method.name ({symmetric = 0.6, mls = 0.45, ...}), "
+                    "used where time.cfl is not given; a method not named gets time.cfl's "
+                    "default (docs/time-step.md)")
     output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
     snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
     max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
@@ -118,6 +123,19 @@ class TimeSection(_Section):
                                description="s, width of the moving average applied to the "
                                            "per-step support reaction for the peak figures "
                                            "(independent of output_interval)")
+
+    @field_validator("cfl_by_method")
+    @classmethod
+    def _method_factors(cls, v):
+        for name, f in v.items():
+            if name not in registered():
+                raise ValueError(f"time.cfl_by_method: unknown method {name!r}: one of "
+                                 f"{', '.join(registered())}")
+            cap = method_spec(name).cfl_max
+            if not 0.0 < f <= cap:
+                raise ValueError(f"time.cfl_by_method.{name} = {f:g}: must be in (0, {cap:g}], "
+                                 f"the {method_spec(name).label} step's stable range")
+        return v
 
 
 class SymmetricOptions(_Section):
@@ -401,6 +419,24 @@ class CaseConfig(_Section):
     environment: EnvironmentSection = EnvironmentSection()
     structure: StructureSection = StructureSection()
     contact: ContactSection = ContactSection()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _method_cfl(cls, data):
+        """time.cfl from time.cfl_by_method for the case's method where time.cfl is not
+        given: so an override of time.cfl (--set, a sweep) always wins, and the resolved case
+        (config.toml of a run) keeps the factor it ran with."""
+        if not isinstance(data, dict):
+            return data
+        t = data.get("time")
+        if not isinstance(t, dict) or "cfl" in t or not isinstance(t.get("cfl_by_method"), dict):
+            return data
+        m = data.get("method", {})
+        name = m.get("name", MethodSection.model_fields["name"].default) \
+            if isinstance(m, dict) else getattr(m, "name", None)
+        if name in t["cfl_by_method"]:
+            data = {**data, "time": {**t, "cfl": t["cfl_by_method"][name]}}
+        return data
 
     @model_validator(mode="after")
     def _supported(self) -> "CaseConfig":
