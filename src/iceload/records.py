@@ -77,10 +77,9 @@ TLFieldsOut.__doc__ = ("Total Lagrangian per-particle fields (N, 3, 3): correcti
                        "deformation gradient F and its rate Fd, velocity gradient L, the "
                        "stress carried into the force pass Q = P C; cut (N,) uint8.")
 
-Hourglass = namedtuple("Hourglass", "stab E on power work")
+Hourglass = namedtuple("Hourglass", "stab E power work")
 Hourglass.__doc__ = ("Total Lagrangian hourglass control: coefficient stab, Young's modulus E "
-                     "(Pa), on (N,) 1.0 where a particle's bonds carry it (filled by the "
-                     "pass), out: its power (N,) W and cumulative work (N,) J.")
+                     "(Pa), out: its power (N,) W and cumulative work (N,) J.")
 
 # --------------------------------------------------------------------------- constitutive
 IceFields = namedtuple("IceFields", "sigma eps_p crush failed newly_failed")

@@ -246,12 +246,64 @@ def tl_deformation_pass(ref, pts, pairs, kern, ice, law, dt, out, work):
             Q[a, 2] = p0 * c02 + p1 * c12 + p2 * c22
 
 
+# the neighbour record of tl_force_pass: one row per particle, what a bond reads of its two
+# ends side by side (tl_pack_pass)
+NB_Q = 0          # Q = P C, row-major (9)
+NB_F = 9          # F (9)
+NB_FD = 18        # dF (9)
+NB_X = 27         # x (3)
+NB_V = 30         # v (3)
+NB_X0 = 33        # X (3)
+NB_MASS = 36
+NB_RHO = 37
+NB_HG = 38        # 1.0 where the particle's bonds carry the hourglass force, else 0.0
+NB_WIDTH = 39
+
+
+@njit(cache=True, parallel=True)
+def tl_pack_pass(ref, pts, fields, failed, law, hg, nb):
+    """nb[i] = the neighbour record of particle i (the NB_* columns: Q_i, F_i, dF_i, x_i,
+    v_i, X_i, m_i, rho_i and hg_on_i = 1.0 if stab > 0 and i is neither cut nor failed
+    (unless the mode is KEEP or CRUSHED: those keep a stress), else 0.0); records: ref
+    Reference, pts Particles, fields TLFieldsOut (read), failed (N,) uint8, law Law, hg
+    Hourglass, nb (N, NB_WIDTH) out.
+
+    Why: tl_force_pass reads 39 numbers of each bond's far end j. From nine arrays they lie
+    on about a dozen cache lines; from one row, on five. On the 0.125 m sheet this made the
+    force pass about twice as fast (benchmarks/README.md), for 312 bytes a particle."""
+    X = ref.X
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    Q = fields.Q
+    F = fields.F
+    Fd = fields.Fd
+    cut = fields.cut
+    mode = law.mode
+    stab = hg.stab
+    for i in prange(X.shape[0]):
+        row = nb[i]
+        for a in range(3):
+            for b in range(3):
+                row[NB_Q + 3 * a + b] = Q[i, a, b]
+                row[NB_F + 3 * a + b] = F[i, a, b]
+                row[NB_FD + 3 * a + b] = Fd[i, a, b]
+            row[NB_X + a] = x[i, a]
+            row[NB_V + a] = v[i, a]
+            row[NB_X0 + a] = X[i, a]
+        row[NB_MASS] = mass[i]
+        row[NB_RHO] = rho[i]
+        stressed = mode == KEEP or mode == CRUSHED or not failed[i]
+        row[NB_HG] = 1.0 if stab > 0.0 and not cut[i] and stressed else 0.0
+
+
 @njit(cache=True, parallel=True, fastmath=True)
-def tl_force_pass(ref, pts, pairs, kern, fields, failed, law, visc, hg, dt, out):
-    """Per particle i (not skipped), over its active reference bonds j (records: ref
-    Reference, pts Particles, pairs Pairs, kern Kernel, fields TLFieldsOut of
-    tl_deformation_pass (read), failed (N,) uint8, law Law, visc Viscosity, hg Hourglass
-    (its ``on``, power and work written), out Rates (acc_i, visc_power_i)):
+def tl_force_pass(nb, skip, rho0, pairs, kern, law, visc, hg, dt, out):
+    """Per particle i (not skipped), over its active reference bonds j (nb (N, NB_WIDTH) the
+    neighbour records of tl_pack_pass, skip (N,) uint8 the rows not formed, rho0 the
+    reference density; records: pairs Pairs, kern Kernel, law Law, visc Viscosity, hg
+    Hourglass (its power and work written), out Rates (acc_i, visc_power_i)):
 
     stress (adjoint of dF in tl_deformation_pass, from the internal power
     sum_i V0_i P_i : dF_i = sum_i sum_j V0_i V0_j (v_j - v_i) . P_i C_i g_ij):
@@ -282,107 +334,109 @@ def tl_force_pass(ref, pts, pairs, kern, fields, failed, law, visc, hg, dt, out)
     (central, antisymmetric; v_ij = v_i - v_j).
 
     The bonds are the step's active ones (tl_deformation_pass); the loop has no branch (the
-    hourglass condition is the factor hg_on_i hg_on_j, hg_on = 1.0 for a particle neither cut
-    nor failed (unless KEEP or CRUSHED), filled here first), so that LLVM vectorises it. A current pair
-    distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
-    (v_ij . dx = 0).
+    hourglass condition is the factor hg_on_i hg_on_j of the records), so that LLVM
+    vectorises it. A current pair distance below 1e-12 h (coincident particles) is floored:
+    its viscous term is zero anyway (v_ij . dx = 0).
     """
-    X = ref.X
-    rho0 = ref.rho0
-    x = pts.x
-    v = pts.v
-    mass = pts.mass
-    rho = pts.rho
-    skip = pts.skip
     offsets = pairs.offsets
     pair_j = pairs.j
     pair_n = pairs.n
     h = kern.h
     kind = kern.kind
     dim = kern.dim
-    Q = fields.Q
-    F = fields.F
-    Fd = fields.Fd
-    cut = fields.cut
     mat = law.table
-    mode = law.mode
     alpha = visc.alpha
     beta = visc.beta
     stab = hg.stab
     E = hg.E
-    hg_on = hg.on
     hg_power = hg.power
     hg_work = hg.work
     acc = out.acc
     visc_power = out.power
-    n = X.shape[0]
+    n = nb.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
-    for i in prange(n):
-        stressed = mode == KEEP or mode == CRUSHED or not failed[i]
-        hg_on[i] = 1.0 if stab > 0.0 and not cut[i] and stressed else 0.0
     for i in prange(n):
         a0 = 0.0
         a1 = 0.0
         a2 = 0.0
         pv = 0.0
         ph = 0.0
+        ri = nb[i]
         if not skip[i]:
-            mi = mass[i]
+            mi = ri[NB_MASS]
             v0i = mi / rho0
             inv_mi = 1.0 / mi
-            Xi0 = X[i, 0]
-            Xi1 = X[i, 1]
-            Xi2 = X[i, 2]
-            xi0 = x[i, 0]
-            xi1 = x[i, 1]
-            xi2 = x[i, 2]
-            vi0 = v[i, 0]
-            vi1 = v[i, 1]
-            vi2 = v[i, 2]
-            rhoi = rho[i]
-            qi00 = Q[i, 0, 0]
-            qi01 = Q[i, 0, 1]
-            qi02 = Q[i, 0, 2]
-            qi10 = Q[i, 1, 0]
-            qi11 = Q[i, 1, 1]
-            qi12 = Q[i, 1, 2]
-            qi20 = Q[i, 2, 0]
-            qi21 = Q[i, 2, 1]
-            qi22 = Q[i, 2, 2]
-            hg_i = hg_on[i]
+            Xi0 = ri[NB_X0]
+            Xi1 = ri[NB_X0 + 1]
+            Xi2 = ri[NB_X0 + 2]
+            xi0 = ri[NB_X]
+            xi1 = ri[NB_X + 1]
+            xi2 = ri[NB_X + 2]
+            vi0 = ri[NB_V]
+            vi1 = ri[NB_V + 1]
+            vi2 = ri[NB_V + 2]
+            rhoi = ri[NB_RHO]
+            qi00 = ri[NB_Q]
+            qi01 = ri[NB_Q + 1]
+            qi02 = ri[NB_Q + 2]
+            qi10 = ri[NB_Q + 3]
+            qi11 = ri[NB_Q + 4]
+            qi12 = ri[NB_Q + 5]
+            qi20 = ri[NB_Q + 6]
+            qi21 = ri[NB_Q + 7]
+            qi22 = ri[NB_Q + 8]
+            fi00 = ri[NB_F]
+            fi01 = ri[NB_F + 1]
+            fi02 = ri[NB_F + 2]
+            fi10 = ri[NB_F + 3]
+            fi11 = ri[NB_F + 4]
+            fi12 = ri[NB_F + 5]
+            fi20 = ri[NB_F + 6]
+            fi21 = ri[NB_F + 7]
+            fi22 = ri[NB_F + 8]
+            di00 = ri[NB_FD]
+            di01 = ri[NB_FD + 1]
+            di02 = ri[NB_FD + 2]
+            di10 = ri[NB_FD + 3]
+            di11 = ri[NB_FD + 4]
+            di12 = ri[NB_FD + 5]
+            di20 = ri[NB_FD + 6]
+            di21 = ri[NB_FD + 7]
+            di22 = ri[NB_FD + 8]
+            hg_i = ri[NB_HG]
             tiny = 1e-24 * h * h
             for p in range(offsets[i], offsets[i] + pair_n[i]):
-                j = pair_j[p]
-                d0 = Xi0 - X[j, 0]
-                d1 = Xi1 - X[j, 1]
-                d2 = Xi2 - X[j, 2]
+                rj = nb[pair_j[p]]
+                d0 = Xi0 - rj[NB_X0]
+                d1 = Xi1 - rj[NB_X0 + 1]
+                d2 = Xi2 - rj[NB_X0 + 2]
                 r0 = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
                 q0 = r0 * inv_h
                 dw = cg * shape_dw(q0, kind)
-                mj = mass[j]
+                mj = rj[NB_MASS]
                 v0j = mj / rho0
                 # stress: (V0_i / m_i) (Q_i + Q_j) V0_j g_ij
                 f = v0i * inv_mi * v0j * dw / r0
                 e0 = f * d0
                 e1 = f * d1
                 e2 = f * d2
-                a0 += ((qi00 + Q[j, 0, 0]) * e0 + (qi01 + Q[j, 0, 1]) * e1
-                       + (qi02 + Q[j, 0, 2]) * e2)
-                a1 += ((qi10 + Q[j, 1, 0]) * e0 + (qi11 + Q[j, 1, 1]) * e1
-                       + (qi12 + Q[j, 1, 2]) * e2)
-                a2 += ((qi20 + Q[j, 2, 0]) * e0 + (qi21 + Q[j, 2, 1]) * e1
-                       + (qi22 + Q[j, 2, 2]) * e2)
+                a0 += ((qi00 + rj[NB_Q]) * e0 + (qi01 + rj[NB_Q + 1]) * e1
+                       + (qi02 + rj[NB_Q + 2]) * e2)
+                a1 += ((qi10 + rj[NB_Q + 3]) * e0 + (qi11 + rj[NB_Q + 4]) * e1
+                       + (qi12 + rj[NB_Q + 5]) * e2)
+                a2 += ((qi20 + rj[NB_Q + 6]) * e0 + (qi21 + rj[NB_Q + 7]) * e1
+                       + (qi22 + rj[NB_Q + 8]) * e2)
                 # current pair
-                x0 = xi0 - x[j, 0]
-                x1 = xi1 - x[j, 1]
-                x2 = xi2 - x[j, 2]
-                u0 = vi0 - v[j, 0]
-                u1 = vi1 - v[j, 1]
-                u2 = vi2 - v[j, 2]
+                x0 = xi0 - rj[NB_X]
+                x1 = xi1 - rj[NB_X + 1]
+                x2 = xi2 - rj[NB_X + 2]
+                u0 = vi0 - rj[NB_V]
+                u1 = vi1 - rj[NB_V + 1]
+                u2 = vi2 - rj[NB_V + 2]
                 r2 = max(x0 * x0 + x1 * x1 + x2 * x2, tiny)
                 vdx = u0 * x0 + u1 * x1 + u2 * x2
-                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rj[NB_RHO]), alpha, beta)
                 fv = mj * pi_ij * dw / math.sqrt(r2)
                 a0 -= fv * x0
                 a1 -= fv * x1
@@ -390,30 +444,27 @@ def tl_force_pass(ref, pts, pairs, kern, fields, failed, law, visc, hg, dt, out)
                 pv += fv * vdx
                 # hourglass, on bonds whose ends are not cut and not failed (unless KEEP/CRUSHED)
                 # eps = dx - Fbar d  (dx = x_i - x_j = -(x_j - x_i), d = X_i - X_j)
-                ep0 = x0 - 0.5 * ((F[i, 0, 0] + F[j, 0, 0]) * d0
-                                  + (F[i, 0, 1] + F[j, 0, 1]) * d1
-                                  + (F[i, 0, 2] + F[j, 0, 2]) * d2)
-                ep1 = x1 - 0.5 * ((F[i, 1, 0] + F[j, 1, 0]) * d0
-                                  + (F[i, 1, 1] + F[j, 1, 1]) * d1
-                                  + (F[i, 1, 2] + F[j, 1, 2]) * d2)
-                ep2 = x2 - 0.5 * ((F[i, 2, 0] + F[j, 2, 0]) * d0
-                                  + (F[i, 2, 1] + F[j, 2, 1]) * d1
-                                  + (F[i, 2, 2] + F[j, 2, 2]) * d2)
+                ep0 = x0 - 0.5 * ((fi00 + rj[NB_F]) * d0 + (fi01 + rj[NB_F + 1]) * d1
+                                  + (fi02 + rj[NB_F + 2]) * d2)
+                ep1 = x1 - 0.5 * ((fi10 + rj[NB_F + 3]) * d0 + (fi11 + rj[NB_F + 4]) * d1
+                                  + (fi12 + rj[NB_F + 5]) * d2)
+                ep2 = x2 - 0.5 * ((fi20 + rj[NB_F + 6]) * d0 + (fi21 + rj[NB_F + 7]) * d1
+                                  + (fi22 + rj[NB_F + 8]) * d2)
                 w0 = cw * shape_w(q0, kind)
-                kap = hg_i * hg_on[j] * hourglass_coefficient(stab, E, v0i, v0j, w0, r0)
+                kap = hg_i * rj[NB_HG] * hourglass_coefficient(stab, E, v0i, v0j, w0, r0)
                 a0 -= kap * inv_mi * ep0
                 a1 -= kap * inv_mi * ep1
                 a2 -= kap * inv_mi * ep2
                 # mid-step error eps - dt/2 deps, deps = (v_i - v_j) - 1/2 (dF_i + dF_j) d
                 h0 = ep0 - 0.5 * dt * (u0 - 0.5 * (
-                    (Fd[i, 0, 0] + Fd[j, 0, 0]) * d0 + (Fd[i, 0, 1] + Fd[j, 0, 1]) * d1
-                    + (Fd[i, 0, 2] + Fd[j, 0, 2]) * d2))
+                    (di00 + rj[NB_FD]) * d0 + (di01 + rj[NB_FD + 1]) * d1
+                    + (di02 + rj[NB_FD + 2]) * d2))
                 h1 = ep1 - 0.5 * dt * (u1 - 0.5 * (
-                    (Fd[i, 1, 0] + Fd[j, 1, 0]) * d0 + (Fd[i, 1, 1] + Fd[j, 1, 1]) * d1
-                    + (Fd[i, 1, 2] + Fd[j, 1, 2]) * d2))
+                    (di10 + rj[NB_FD + 3]) * d0 + (di11 + rj[NB_FD + 4]) * d1
+                    + (di12 + rj[NB_FD + 5]) * d2))
                 h2 = ep2 - 0.5 * dt * (u2 - 0.5 * (
-                    (Fd[i, 2, 0] + Fd[j, 2, 0]) * d0 + (Fd[i, 2, 1] + Fd[j, 2, 1]) * d1
-                    + (Fd[i, 2, 2] + Fd[j, 2, 2]) * d2))
+                    (di20 + rj[NB_FD + 6]) * d0 + (di21 + rj[NB_FD + 7]) * d1
+                    + (di22 + rj[NB_FD + 8]) * d2))
                 ph += kap * (h0 * u0 + h1 * u1 + h2 * u2)
         acc[i, 0] = a0
         acc[i, 1] = a1
@@ -421,4 +472,4 @@ def tl_force_pass(ref, pts, pairs, kern, fields, failed, law, visc, hg, dt, out)
         hg = 0.5 * ph
         hg_power[i] = hg
         hg_work[i] += dt * hg
-        visc_power[i] = 0.5 * mass[i] * pv + hg
+        visc_power[i] = 0.5 * ri[NB_MASS] * pv + hg

@@ -70,7 +70,7 @@ from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOu
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
 from ..symmetry import no_sync, rows_mask
-from ..tl_loops import tl_deformation_pass, tl_force_pass
+from ..tl_loops import NB_WIDTH, tl_deformation_pass, tl_force_pass, tl_pack_pass
 
 J_MIN = 0.1
 J_MAX = 10.0
@@ -100,6 +100,7 @@ class TotalLagrangian:
               "own.hourglass_work")
     mirrored = ()                    # its own fields (state.own) are reflected with the State's
     sync = staticmethod(no_sync)     # sph/symmetry.py
+    CHECKPOINT_EXCLUDE = ("_nb",)    # scratch: filled from the state before each force pass
 
     def __init__(self, model, stabilization: float = 0.1):
         if stabilization < 0.0:
@@ -117,7 +118,7 @@ class TotalLagrangian:
         self._rubble = np.zeros(n, dtype=np.uint8)
         self._rows = np.zeros(n, dtype=np.uint8)   # rows_mask's (sph/symmetry.py)
         self._hg_power = np.zeros(n)
-        self._hg_on = np.zeros(n)
+        self._nb = np.zeros((n, NB_WIDTH))          # tl_pack_pass's neighbour records
 
     def allocate(self, state) -> None:
         """state.own = TLFields (deformation gradient, its rate, cut bonds, hourglass work).
@@ -167,8 +168,8 @@ class TotalLagrangian:
         tl_deformation_pass(ref, pts, pairs, kern, state.ice_fields(), law, dt, fields,
                             state.work_record())
         self.sync(state)
-        tl_force_pass(ref, pts, pairs, kern, fields, state.failed, law,
-                      m.viscosity_record,
-                      Hourglass(self.stabilization, self.youngs_modulus, self._hg_on,
-                                self._hg_power, ex.hourglass_work), dt,
-                      Rates(state.acceleration, state.visc_power))
+        hg = Hourglass(self.stabilization, self.youngs_modulus, self._hg_power,
+                       ex.hourglass_work)
+        tl_pack_pass(ref, pts, fields, state.failed, law, hg, self._nb)
+        tl_force_pass(self._nb, rows, m.density0, pairs, kern, law, m.viscosity_record, hg,
+                      dt, Rates(state.acceleration, state.visc_power))
