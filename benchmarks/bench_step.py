@@ -48,10 +48,11 @@ def profile(model, state, control, form, solver, dt, steps):
         pts, pairs, kern, state.ice_fields(), law, dt,
         Gradients(state.correction, state.velocity_gradient), state.work_record()))
     clock("corrected stress", lambda: loops.corrected_stress_pass(
-        state.stress, state.correction, state.velocity_gradient, m.mass, state.density, 0.0,
-        state.corrected_stress, state.volume, form.volume_stress, form._no_tensor))
+        state.stress, state.correction, state.velocity_gradient, state.position,
+        state.velocity, m.mass, state.density, 0.0, state.corrected_stress, state.volume,
+        form._no_tensor, form.neighbour_record))
     clock("momentum", lambda: loops.momentum_pass(
-        pts, state.corrected_stress, form.volume_stress, pairs, kern, law, m.viscosity_record,
+        form.neighbour_record, state.corrected_stress, pairs, kern, law, m.viscosity_record,
         art, Rates(state.acceleration, state.visc_power)))
     clock("contact (exact cylinder)", lambda: solver._contact(state, dt))
     clock("contact (SDF grid, ring)", grid_contact(model, state, dt))

@@ -149,6 +149,7 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
     a_out = out.force
     power = out.power
     n = x.shape[0]
+    L9 = L.reshape((L.shape[0], 9))     # rows for velocity_deviation
     inv_h, _, cw, _ = kernel_constants(h, kind, dim)
     for i in prange(n):
         f0 = 0.0
@@ -169,7 +170,7 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
             vi2 = v[i, 2]
             voli = vol[i]
             wi = weight[i]
-            Li = L[i]
+            Li = L9[i]
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
                 d0 = x[j, 0] - xi0
@@ -180,7 +181,7 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
                 eta = max(wi, weight[j]) * coef * voli * vol[j] * cw * shape_w(q, kind) / (
                     r2 + CRUSHED_ETA2 * h * h)
                 e0, e1, e2 = velocity_deviation(v[j, 0] - vi0, v[j, 1] - vi1, v[j, 2] - vi2,
-                                                d0, d1, d2, Li, L[j])
+                                                d0, d1, d2, Li, L9[j], 0)
                 g0 = eta * e0
                 g1 = eta * e1
                 g2 = eta * e2
@@ -213,18 +214,35 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
         power[i] = 0.5 * p_stab
 
 
+# the neighbour record of momentum_pass: one row per particle, what a pair reads of its far
+# end side by side (written by corrected_stress_pass)
+SB_X = 0          # x (3)
+SB_V = 3          # v (3)
+SB_MASS = 6
+SB_RHO = 7
+SB_VOL = 8
+SB_P = 9          # P = V Q, row-major (9)
+SB_WIDTH = 18
+
+
 @njit(cache=True, parallel=True)
-def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P, T):
+def corrected_stress_pass(sigma, C, L, x, v, mass, rho, dt, Q, vol, T, nb):
     """Density rho_i <- rho_i exp(-tr(L_i) dt), volume V_i = m_i / rho_i,
     Q_i = (sigma_i - T_i / (2 V_i)) C_i (the stress carried into the variationally consistent
-    pair term; T the stabilisation tensor of stabilization_pass, (0, 3, 3) = none) and
-    P_i = V_i Q_i (what the momentum pass gathers from the neighbours)."""
+    pair term; T the stabilisation tensor of stabilization_pass, (0, 3, 3) = none) and the
+    neighbour record nb[i] (the SB_* columns: x_i, v_i, m_i, rho_i, V_i and P_i = V_i Q_i,
+    what the momentum pass gathers from the neighbours).
+
+    Why one row: momentum_pass reads 18 numbers of each pair's far end j; from six arrays
+    they lie on about eight cache lines, from one row on two or three. On the 0.125 m sheet
+    the momentum pass took half the time that way (benchmarks/README.md)."""
     with_t = T.shape[0] > 0
     for i in prange(sigma.shape[0]):
         rho[i] *= math.exp(-(L[i, 0, 0] + L[i, 1, 1] + L[i, 2, 2]) * dt)
         vi = mass[i] / rho[i]
         vol[i] = vi
         half_inv_v = 0.5 / vi
+        row = nb[i]
         for a in range(3):
             for b in range(3):
                 q = (sigma[i, a, 0] * C[i, 0, b] + sigma[i, a, 1] * C[i, 1, b]
@@ -233,36 +251,43 @@ def corrected_stress_pass(sigma, C, L, mass, rho, dt, Q, vol, P, T):
                     q -= half_inv_v * (T[i, a, 0] * C[i, 0, b] + T[i, a, 1] * C[i, 1, b]
                                        + T[i, a, 2] * C[i, 2, b])
                 Q[i, a, b] = q
-                P[i, a, b] = vi * q
+                row[SB_P + 3 * a + b] = vi * q
+            row[SB_X + a] = x[i, a]
+            row[SB_V + a] = v[i, a]
+        row[SB_MASS] = mass[i]
+        row[SB_RHO] = rho[i]
+        row[SB_VOL] = vi
 
 
 @njit(cache=True, inline="always")
-def _momentum_pair(pi, j, x, v, mass, rho, vol, P, c):
+def _momentum_pair(pi, rj, c):
     """One pair of momentum_pass: (d, r, e = grad_i W_ij, V_j e, P_j e, -m_j Pi_ij e, the
     viscous power m_j Pi_ij v_ij . e), branch-free but for monaghan_pi's receding-pair select.
-    pi = (x_i, v_i, rho_i) as 7 floats; c = (h, 1/h, kernel gradient constant, kernel code,
-    sound speed, alpha, beta, r floor), the pass's constants."""
+    pi = (x_i, v_i, rho_i) as 7 floats; rj the neighbour record of j (corrected_stress_pass);
+    c = (h, 1/h, kernel gradient constant, kernel code, sound speed, alpha, beta, r floor),
+    the pass's constants."""
     xi0, xi1, xi2, vi0, vi1, vi2, rhoi = pi
     h, inv_h, cg, kind, c0, alpha, beta, tiny = c
-    d0 = xi0 - x[j, 0]
-    d1 = xi1 - x[j, 1]
-    d2 = xi2 - x[j, 2]
+    d0 = xi0 - rj[SB_X]
+    d1 = xi1 - rj[SB_X + 1]
+    d2 = xi2 - rj[SB_X + 2]
     r2 = d0 * d0 + d1 * d1 + d2 * d2
     r = max(math.sqrt(r2), tiny)
     fw = cg * shape_dw(r * inv_h, kind) / r
     e0 = fw * d0
     e1 = fw * d1
     e2 = fw * d2
-    vj = vol[j]
-    u0 = vi0 - v[j, 0]
-    u1 = vi1 - v[j, 1]
-    u2 = vi2 - v[j, 2]
+    vj = rj[SB_VOL]
+    u0 = vi0 - rj[SB_V]
+    u1 = vi1 - rj[SB_V + 1]
+    u2 = vi2 - rj[SB_V + 2]
     vdx = u0 * d0 + u1 * d1 + u2 * d2
-    f = mass[j] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)  # 0: receding
+    f = rj[SB_MASS] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rj[SB_RHO]), alpha,
+                                  beta)  # 0: receding
     return (r, e0, e1, e2, vj * e0, vj * e1, vj * e2,
-            P[j, 0, 0] * e0 + P[j, 0, 1] * e1 + P[j, 0, 2] * e2,
-            P[j, 1, 0] * e0 + P[j, 1, 1] * e1 + P[j, 1, 2] * e2,
-            P[j, 2, 0] * e0 + P[j, 2, 1] * e1 + P[j, 2, 2] * e2,
+            rj[SB_P] * e0 + rj[SB_P + 1] * e1 + rj[SB_P + 2] * e2,
+            rj[SB_P + 3] * e0 + rj[SB_P + 4] * e1 + rj[SB_P + 5] * e2,
+            rj[SB_P + 6] * e0 + rj[SB_P + 7] * e1 + rj[SB_P + 8] * e2,
             -f * e0, -f * e1, -f * e2, f * (u0 * e0 + u1 * e1 + u2 * e2))
 
 
@@ -280,7 +305,7 @@ def _power(x, bits):
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
+def momentum_pass(nb, Q, pairs, kern, law, visc, art, out):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
     a_i = sum_j [ V_j (Q_i + Q_j) e_ij / rho_i - m_j Pi_ij e_ij + m_j (R_i + R_j) f_ij^n e_ij ]
@@ -298,14 +323,10 @@ def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
     The pairs are the support list (module docstring): a skipped particle has none. The test
     on art_eps is outside the pair loops: a branch on it inside kept the loop from being
     vectorised.
-    Records: pts Particles, pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
+    nb (N, SB_WIDTH): the neighbour records of corrected_stress_pass (x, v, m, rho, V, P).
+    Records: pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
     art ArtificialStress, out Rates (acc_i, visc_power_i).
     """
-    x = pts.x
-    v = pts.v
-    mass = pts.mass
-    rho = pts.rho
-    vol = pts.vol
     offsets = pairs.offsets
     pair_j = pairs.j
     pair_n = pairs.n
@@ -321,7 +342,7 @@ def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
     R = art.R
     acc = out.acc
     visc_power = out.power
-    n = x.shape[0]
+    n = nb.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
@@ -334,27 +355,28 @@ def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
         t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
         b0 = b1 = b2 = 0.0          # viscosity and artificial stress
         pv = 0.0
-        xi0 = x[i, 0]
-        xi1 = x[i, 1]
-        xi2 = x[i, 2]
-        vi0 = v[i, 0]
-        vi1 = v[i, 1]
-        vi2 = v[i, 2]
-        rhoi = rho[i]
+        ri = nb[i]
+        xi0 = ri[SB_X]
+        xi1 = ri[SB_X + 1]
+        xi2 = ri[SB_X + 2]
+        vi0 = ri[SB_V]
+        vi1 = ri[SB_V + 1]
+        vi2 = ri[SB_V + 2]
+        rhoi = ri[SB_RHO]
         if art_eps > 0.0:
             f0 = f1 = f2 = 0.0      # sum_j f_ij e_ij, for R_i
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 j = pair_j[p]
+                rj = nb[j]
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
-                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), j, x, v, mass,
-                                       rho, vol, P, c)
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), rj, c)
                 s0 += ds0
                 s1 += ds1
                 s2 += ds2
                 t0 += dt0
                 t1 += dt1
                 t2 += dt2
-                f = mass[j] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, bits)
+                f = rj[SB_MASS] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, bits)
                 fe0 = f * e0
                 fe1 = f * e1
                 fe2 = f * e2
@@ -371,8 +393,8 @@ def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
         else:
             for p in range(offsets[i], offsets[i] + pair_n[i]):
                 (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
-                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), pair_j[p], x,
-                                       v, mass, rho, vol, P, c)
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), nb[pair_j[p]],
+                                       c)
                 s0 += ds0
                 s1 += ds1
                 s2 += ds2
@@ -387,7 +409,7 @@ def momentum_pass(pts, Q, P, pairs, kern, law, visc, art, out):
         acc[i, 0] = (Q[i, 0, 0] * s0 + Q[i, 0, 1] * s1 + Q[i, 0, 2] * s2 + t0) * inv_rhoi + b0
         acc[i, 1] = (Q[i, 1, 0] * s0 + Q[i, 1, 1] * s1 + Q[i, 1, 2] * s2 + t1) * inv_rhoi + b1
         acc[i, 2] = (Q[i, 2, 0] * s0 + Q[i, 2, 1] * s1 + Q[i, 2, 2] * s2 + t2) * inv_rhoi + b2
-        visc_power[i] = 0.5 * mass[i] * pv
+        visc_power[i] = 0.5 * ri[SB_MASS] * pv
 
 
 @njit(cache=True, parallel=True)

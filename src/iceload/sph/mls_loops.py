@@ -139,17 +139,41 @@ def mls_deformation_pass(pts, pairs, kern, ql, ice, law, dt, out, work):
         advance_particle_stress(i, ice, L, dt, vol0[i], law, work)
 
 
+# the neighbour record of mls_stabilization_pass: one row per particle, what a pair reads of
+# its far end side by side (written by mls_density_pass)
+MB_X = 0          # x (3)
+MB_V = 3          # v (3)
+MB_L = 6          # L, row-major (9)
+MB_VOL = 15
+MB_RHO = 16
+MB_MASS = 17
+MB_WIDTH = 18
+
+
 @njit(cache=True, parallel=True)
-def mls_density_pass(L, mass, rho, dt, vol):
+def mls_density_pass(L, x, v, mass, rho, dt, vol, nb):
     """rho_i <- rho_i exp(-tr(L_i) dt) (continuity), V_i = m_i / rho_i, after the gather pass
-    so that every particle of mls_deformation_pass read start-of-step volumes."""
+    so that every particle of mls_deformation_pass read start-of-step volumes; and the
+    neighbour record nb[i] (the MB_* columns: x_i, v_i, L_i, V_i, rho_i, m_i) that
+    mls_stabilization_pass reads. Why one row: that pass reads 18 numbers of each pair's far
+    end; from six arrays they lie on about eight cache lines, from one row on two or three
+    (on the 0.125 m sheet the pass took half the time; benchmarks/README.md)."""
     for i in prange(rho.shape[0]):
         rho[i] *= math.exp(-(L[i, 0, 0] + L[i, 1, 1] + L[i, 2, 2]) * dt)
         vol[i] = mass[i] / rho[i]
+        row = nb[i]
+        for a in range(3):
+            row[MB_X + a] = x[i, a]
+            row[MB_V + a] = v[i, a]
+            for b in range(3):
+                row[MB_L + 3 * a + b] = L[i, a, b]
+        row[MB_VOL] = vol[i]
+        row[MB_RHO] = rho[i]
+        row[MB_MASS] = mass[i]
 
 
 @njit(cache=True, parallel=True, fastmath=True)
-def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out):
+def mls_stabilization_pass(nb, sigma, skip, pairs, kern, law, visc, stab_coef, out):
     """Per particle i: pair forces of the stabilisation and of the viscosity, the tensor
     Q_i = V_i sigma_i - T_i / 2 that the adjoint force contracts with grad psi, dissipation.
 
@@ -168,16 +192,12 @@ def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out
 
     Monaghan viscosity as in the symmetric formulation, with e_ij = grad_i W_ij:
         f_i -= m_i sum_j m_j Pi_ij e_ij,   visc_i += 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0.
-    Records: pts Particles (current rho and vol), pairs Pairs, kern Kernel, law Law (its
-    table), visc Viscosity, out Stabilization: tensor Q_i, force f_i (N: mls_force_pass adds
-    the stress force and divides by m_i), power visc_i.
+    nb (N, MB_WIDTH): the neighbour records of mls_density_pass (x, v, L, current V and
+    rho, m); skip (N,) uint8: the rows not formed; sigma (N, 3, 3) the stress.
+    Records: pairs Pairs, kern Kernel, law Law (its table), visc Viscosity, out
+    Stabilization: tensor Q_i, force f_i (N: mls_force_pass adds the stress force and
+    divides by m_i), power visc_i.
     """
-    x = pts.x
-    v = pts.v
-    mass = pts.mass
-    rho = pts.rho
-    vol = pts.vol
-    skip = pts.skip
     offsets = pairs.offsets
     pair_j = pairs.j
     pair_n = pairs.n
@@ -190,7 +210,7 @@ def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out
     Q_out = out.tensor
     f_out = out.force
     visc_power = out.power
-    n = x.shape[0]
+    n = nb.shape[0]
     c0 = mat[MAT_C]
     inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
     tiny = 1e-12 * h
@@ -201,30 +221,32 @@ def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out
         t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
         p_stab = 0.0
         p_visc = 0.0
+        ri = nb[i]
+        mi = ri[MB_MASS]
         if not skip[i]:
-            xi0 = x[i, 0]
-            xi1 = x[i, 1]
-            xi2 = x[i, 2]
-            vi0 = v[i, 0]
-            vi1 = v[i, 1]
-            vi2 = v[i, 2]
-            rhoi = rho[i]
-            voli = vol[i]
-            Li = L[i]
+            xi0 = ri[MB_X]
+            xi1 = ri[MB_X + 1]
+            xi2 = ri[MB_X + 2]
+            vi0 = ri[MB_V]
+            vi1 = ri[MB_V + 1]
+            vi2 = ri[MB_V + 2]
+            rhoi = ri[MB_RHO]
+            voli = ri[MB_VOL]
             for p in range(offsets[i], offsets[i] + pair_n[i]):
-                j = pair_j[p]
-                d0 = x[j, 0] - xi0
-                d1 = x[j, 1] - xi1
-                d2 = x[j, 2] - xi2
+                rj = nb[pair_j[p]]
+                d0 = rj[MB_X] - xi0
+                d1 = rj[MB_X + 1] - xi1
+                d2 = rj[MB_X + 2] - xi2
                 r2 = d0 * d0 + d1 * d1 + d2 * d2
                 r = math.sqrt(r2)
                 q = r * inv_h
-                u0 = v[j, 0] - vi0
-                u1 = v[j, 1] - vi1
-                u2 = v[j, 2] - vi2
+                u0 = rj[MB_V] - vi0
+                u1 = rj[MB_V + 1] - vi1
+                u2 = rj[MB_V + 2] - vi2
                 # stabilisation (eta = 0 when stab_coef = 0)
-                eta = stabilization_eta(stab_coef, voli, vol[j], cw * shape_w(q, kind), r2, h)
-                e0, e1, e2 = velocity_deviation(u0, u1, u2, d0, d1, d2, Li, L[j])
+                eta = stabilization_eta(stab_coef, voli, rj[MB_VOL], cw * shape_w(q, kind), r2,
+                                        h)
+                e0, e1, e2 = velocity_deviation(u0, u1, u2, d0, d1, d2, ri, rj, MB_L)
                 g0 = eta * e0
                 g1 = eta * e1
                 g2 = eta * e2
@@ -245,12 +267,12 @@ def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out
                 # branch (vectorised loop): Pi = 0 for receding pairs, r floored for a
                 # coincident pair (d = 0: no force)
                 vdx = u0 * d0 + u1 * d1 + u2 * d2
-                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rho[j]), alpha, beta)
+                pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rj[MB_RHO]), alpha, beta)
                 rr = max(r, tiny)
-                mpi = mass[j] * pi_ij * cg * shape_dw(q, kind) / rr
-                f0 += mass[i] * mpi * d0
-                f1 += mass[i] * mpi * d1
-                f2 += mass[i] * mpi * d2
+                mpi = rj[MB_MASS] * pi_ij * cg * shape_dw(q, kind) / rr
+                f0 += mi * mpi * d0
+                f1 += mi * mpi * d1
+                f2 += mi * mpi * d2
                 p_visc += mpi * vdx
             s = sigma[i]
             Q = Q_out[i]
@@ -270,7 +292,7 @@ def mls_stabilization_pass(pts, L, sigma, pairs, kern, law, visc, stab_coef, out
         f_out[i, 0] = f0
         f_out[i, 1] = f1
         f_out[i, 2] = f2
-        visc_power[i] = 0.5 * p_stab + 0.5 * mass[i] * p_visc
+        visc_power[i] = 0.5 * p_stab + 0.5 * mi * p_visc
 
 
 @njit(cache=True, parallel=True, fastmath=True)

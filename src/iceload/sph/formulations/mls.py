@@ -44,7 +44,7 @@ import numpy as np
 from ...constitutive.crushed import rubble
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...records import Moments, Pairs, Particles, Stabilization
-from ..mls_loops import (mls_deformation_pass, mls_density_pass, mls_force_pass,
+from ..mls_loops import (MB_WIDTH, mls_deformation_pass, mls_density_pass, mls_force_pass,
                          mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..support import SupportList
@@ -70,6 +70,7 @@ class MLSFormulation:
               "own.volume0", "own.force_tensor", "own.status")
     mirrored = ()                    # its own fields (state.own) are reflected with the State's
     sync = staticmethod(no_sync)     # sph/symmetry.py
+    CHECKPOINT_EXCLUDE = ("neighbour_record",)   # scratch: written each step before it is read
 
     def __init__(self, model, ql: float = 0.01, stabilization: float = 0.1):
         if ql < 0.0 or stabilization < 0.0:
@@ -88,6 +89,8 @@ class MLSFormulation:
         self._rows = np.zeros(model.num_particles, dtype=np.uint8)   # sph/symmetry.rows_mask
         self.support = SupportList(model.num_particles, model.sph.support, model.sph.h,
                                    positive=False)
+        # x, v, L, V, rho, m per particle (mls_density_pass), for the stabilisation pass
+        self.neighbour_record = np.zeros((model.num_particles, MB_WIDTH))
 
     def allocate(self, state) -> None:
         """state.own = MLSFields (see there)."""
@@ -129,10 +132,9 @@ class MLSFormulation:
                              Moments(minv, ex.status, state.velocity_gradient),
                              state.work_record())
         self.sync(state)
-        mls_density_pass(state.velocity_gradient, m.mass, state.density, dt, state.volume)
-        current = Particles(state.position, state.velocity, m.mass, state.density,
-                            state.volume, rows)
-        mls_stabilization_pass(current, state.velocity_gradient, state.stress, pairs, kern, law,
+        mls_density_pass(state.velocity_gradient, state.position, state.velocity, m.mass,
+                         state.density, dt, state.volume, self.neighbour_record)
+        mls_stabilization_pass(self.neighbour_record, state.stress, rows, pairs, kern, law,
                                m.viscosity_record, self.stab_coef,
                                Stabilization(Q, state.acceleration, state.visc_power))
         self.sync(state)

@@ -22,8 +22,8 @@ import numpy as np
 from ...constitutive.failure import CRUSHED, REMOVE
 from ...constitutive.crushed import rubble
 from ...records import ArtificialStress, Gradients, Pairs, Particles, Rates, Stabilization
-from ..loops import (artificial_stress_pass, corrected_stress_pass, deformation_stress_pass,
-                     momentum_pass, stabilization_pass)
+from ..loops import (SB_WIDTH, artificial_stress_pass, corrected_stress_pass,
+                     deformation_stress_pass, momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..support import SupportList
 from ..symmetry import no_sync, rows_mask
@@ -39,6 +39,7 @@ class SymmetricRenormalized:
     # and the passes call sync(state) where a later pass reads their results at neighbours
     mirrored = ("_stab_tensor",)
     sync = staticmethod(no_sync)
+    CHECKPOINT_EXCLUDE = ("neighbour_record",)   # scratch: written each step before it is read
 
     def __init__(self, model, stabilization: float = 0.1):
         self.model = model
@@ -46,7 +47,7 @@ class SymmetricRenormalized:
         self._skip = np.zeros(n, dtype=np.uint8)
         self._rows = np.zeros(n, dtype=np.uint8)   # rows_mask's (sph/symmetry.py)
         self.support = SupportList(n, model.sph.support, model.sph.h)
-        self.volume_stress = np.zeros((n, 3, 3))   # P_i = V_i sigma_i C_i
+        self.neighbour_record = np.zeros((n, SB_WIDTH))   # x, v, m, rho, V, P = V sigma C
         mat = model.material
         # c E tau, as the MLS formulation's (physics/mls.stabilization_eta)
         self.stab_coef = (float(stabilization) * youngs_modulus(mat.bulk_modulus, mat.shear_modulus)
@@ -99,10 +100,12 @@ class SymmetricRenormalized:
                                self.stab_coef, Stabilization(self._stab_tensor, self._stab_acc,
                                                              self._stab_power))
             self.sync(state)
-        corrected_stress_pass(state.stress, state.correction, state.velocity_gradient, m.mass,
-                              state.density, dt, state.corrected_stress, state.volume,
-                              self.volume_stress, self._stab_tensor if stab else self._no_tensor)
-        momentum_pass(pts, state.corrected_stress, self.volume_stress, pairs, kern, law,
+        corrected_stress_pass(state.stress, state.correction, state.velocity_gradient,
+                              state.position, state.velocity, m.mass, state.density, dt,
+                              state.corrected_stress, state.volume,
+                              self._stab_tensor if stab else self._no_tensor,
+                              self.neighbour_record)
+        momentum_pass(self.neighbour_record, state.corrected_stress, pairs, kern, law,
                       m.viscosity_record,
                       ArtificialStress(m.sph.artificial_stress, m.sph.artificial_stress_exponent,
                                        m.sph.w_spacing, state.art_stress),

@@ -224,16 +224,18 @@ def stabilization_eta(coef, vol_i, vol_j, w_ij, r2, h):
 
 
 @njit(cache=True, inline="always")
-def velocity_deviation(u0, u1, u2, d0, d1, d2, Li, Lj):
+def velocity_deviation(u0, u1, u2, d0, d1, d2, li, lj, o):
     """delta_ij = u - 0.5 (L_i + L_j) d: the pair's relative velocity u = v_j - v_i that the
     mean linear field of its two ends does not explain, d = x_j - x_i (the stabilisation's
-    measure of a zero-energy mode; zero for every linear velocity field)."""
-    e0 = u0 - 0.5 * ((Li[0, 0] + Lj[0, 0]) * d0 + (Li[0, 1] + Lj[0, 1]) * d1
-                     + (Li[0, 2] + Lj[0, 2]) * d2)
-    e1 = u1 - 0.5 * ((Li[1, 0] + Lj[1, 0]) * d0 + (Li[1, 1] + Lj[1, 1]) * d1
-                     + (Li[1, 2] + Lj[1, 2]) * d2)
-    e2 = u2 - 0.5 * ((Li[2, 0] + Lj[2, 0]) * d0 + (Li[2, 1] + Lj[2, 1]) * d1
-                     + (Li[2, 2] + Lj[2, 2]) * d2)
+    measure of a zero-energy mode; zero for every linear velocity field). li, lj: 1-D rows
+    that hold L_i and L_j row-major at o .. o + 8 (a particle's neighbour record, or a row
+    of L reshaped to (N, 9))."""
+    e0 = u0 - 0.5 * ((li[o] + lj[o]) * d0 + (li[o + 1] + lj[o + 1]) * d1
+                     + (li[o + 2] + lj[o + 2]) * d2)
+    e1 = u1 - 0.5 * ((li[o + 3] + lj[o + 3]) * d0 + (li[o + 4] + lj[o + 4]) * d1
+                     + (li[o + 5] + lj[o + 5]) * d2)
+    e2 = u2 - 0.5 * ((li[o + 6] + lj[o + 6]) * d0 + (li[o + 7] + lj[o + 7]) * d1
+                     + (li[o + 8] + lj[o + 8]) * d2)
     return e0, e1, e2
 
 
