@@ -217,15 +217,19 @@ def test_a_distance_grid_too_big_for_the_machine_exits_2(tmp_path, capsys):
 def test_unstable_time_step_factors_are_refused_and_untested_ones_warn(capsys):
     """cfl = 1.0 blew up within 20 steps for every SPH formulation and 0.8 gave FEM a 54 %
     energy error (docs/faults.md): refused; above the factor at which a formulation's loads
-    were measured unchanged (MLS 0.45, symmetric 0.7; docs/time-step.md) a warning."""
+    were measured unchanged on the study's three shapes (symmetric, TL and MLS 0.45, FEM 0.6;
+    docs/time-step.md) a warning."""
     with pytest.raises(CaseError, match="cfl"):
         iceload.load_case("demo", {"time.cfl": 1.0})
     with pytest.raises(CaseError, match="FEM step is stable up to 0.7"):
         iceload.load_case("demo", {"time.cfl": 0.75, "method.name": "fem"})
     assert iceload.load_case("demo", {"time.cfl": 0.3}).warnings() == []
-    assert iceload.load_case("demo", {"time.cfl": 0.7}).warnings() == []
-    assert main(["validate", "demo", "--set", "time.cfl=0.75"]) == 0
-    assert "warning: time.cfl = 0.75 is above 0.7" in capsys.readouterr().err
+    assert iceload.load_case("demo", {"time.cfl": 0.45}).warnings() == []
+    assert iceload.load_case("demo", {"time.cfl": 0.6, "method.name": "fem"}).warnings() == []
+    assert main(["validate", "demo", "--set", "time.cfl=0.6"]) == 0
+    assert "warning: time.cfl = 0.6 is above 0.45" in capsys.readouterr().err
+    assert main(["validate", "demo", "--set", "time.cfl=0.65", "--set", "method.name=fem"]) == 0
+    assert "warning: time.cfl = 0.65 is above 0.6" in capsys.readouterr().err
     assert main(["validate", "demo", "--set", "time.cfl=0.5", "--set", "method.name=mls"]) == 0
     assert "warning: time.cfl = 0.5 is above 0.45" in capsys.readouterr().err
 

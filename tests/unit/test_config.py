@@ -282,11 +282,11 @@ def test_a_bad_per_method_step_factor_is_named(table, words):
 
 
 @pytest.mark.parametrize("shape", ("smooth", "ring", "pyramids"))
-def test_the_study_cases_step_factors_are_within_what_each_method_was_measured_at(shape):
-    """The paper cases run each method at its own factor, none above the factor at which its
-    loads were measured unchanged (the registry's cfl_tested): no warning for any method."""
+def test_the_study_cases_step_factor_is_within_what_each_method_was_measured_at(shape):
+    """The paper cases' step factor is not above the factor at which any method's loads were
+    measured unchanged (the registry's cfl_tested): no step warning for any method."""
     from iceload.config.methods import METHODS
     for name, spec in METHODS.items():
         case = iceload.load_case(f"paper-{shape}", {"method.name": name})
-        assert case.time.cfl == case.time.cfl_by_method[name] <= spec.cfl_tested
+        assert case.time.cfl <= spec.cfl_tested
         assert not [w for w in case.warnings() if "time.cfl" in w]

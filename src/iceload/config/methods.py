@@ -30,8 +30,9 @@ class MethodSpec:
     dimensions: tuple = (2, 3)     # case.dimension values it supports
     water: bool = True             # environment.water supported
     cfl_max: float = 0.8           # largest time.cfl it accepts
-    # largest time.cfl at which its loads were measured unchanged (docs/time-step.md: the
-    # smooth column, 1 s, loads within 1.5 % of CFL 0.3); above it a warning
+    # largest time.cfl at which its loads were measured unchanged on all three study shapes
+    # (docs/time-step.md: 1 s at 0.25 m; the smooth column against CFL 0.3, the add-ons
+    # against 0.45); above it a warning
     cfl_tested: float = 0.5
     verified: bool = True          # part of `iceload verify`'s formulation checks
     rate_per_thread: float = 0.6e6  # particle-steps/s on one core, for run-time estimates
@@ -65,12 +66,12 @@ _ENTRIES = (
     MethodSpec("symmetric", "symmetric", SPH,
                "iceload.sph.formulations.symmetric:SymmetricRenormalized",
                options=(("stabilization", "symmetric.crushed_stabilization"),),
-               rate_per_thread=0.9e6, symmetry=True, cfl_tested=0.7,
+               rate_per_thread=0.9e6, symmetry=True, cfl_tested=0.45,
                summary="symmetric renormalized SPH (updated Lagrangian, LS-DYNA FORM 3)"),
     MethodSpec("total_lagrangian", "total Lagrangian", SPH,
                "iceload.sph.formulations.total_lagrangian:TotalLagrangian",
                options=(("stabilization", "total_lagrangian.stabilization"),),
-               rate_per_thread=0.6e6, symmetry=True, cfl_tested=0.6,
+               rate_per_thread=0.6e6, symmetry=True, cfl_tested=0.45,
                summary="total Lagrangian renormalized SPH (LS-DYNA FORM 8)"),
     MethodSpec("mls", "MLS", SPH, "iceload.sph.formulations.mls:MLSFormulation",
                options=(("ql", "mls.ql"), ("stabilization", "mls.stabilization")),
@@ -81,7 +82,7 @@ _ENTRIES = (
                         ("erosion_min_length", "fem.erosion_min_length"),
                         ("mass_scaling", "fem.mass_scaling")),
                dimensions=(3,), water=False, cfl_max=0.7, verified=False, rate_per_thread=0.8e6,
-               symmetry=True, cfl_tested=0.7,
+               symmetry=True, cfl_tested=0.6,
                summary="8-node hexahedra with one-point integration, hourglass control and "
                        "erosion"),
 )

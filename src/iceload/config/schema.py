@@ -87,8 +87,8 @@ class CaseSection(_Section):
 # time-step factor: the largest that ran stably on the smooth column (0.25 m, 0.1 s, no ramp:
 # the first-contact impact and crushing) for every SPH formulation (1.0 blew up within 20
 # steps) and for FEM (0.8 gave a 54 % energy error; each method's limit is its registry
-# entry's cfl_max); above the entry's cfl_tested (the largest factor at which the smooth
-# column's 1 s loads stayed those of CFL 0.3, docs/time-step.md) a warning
+# entry's cfl_max); above the entry's cfl_tested (the largest factor at which the 1 s loads
+# of the three study shapes stayed unchanged, docs/time-step.md) a warning
 CFL_MAX = max(m.cfl_max for m in METHODS.values())
 # particles through the ice thickness below which the crushing peak is not converged with
 # the spacing (docs/resolution: the smooth column, symmetric, 2 s: peak 3.70 / 3.15 / 2.83 MN
@@ -103,9 +103,9 @@ class TimeSection(_Section):
                                    "(FEM), tested to 0.5 (docs/faults.md)")
     cfl_by_method: dict[str, float] = Field(
         default_factory=dict,
-        description="the step factor per method.name ({symmetric = 0.6, mls = 0.45, ...}), "
-                    "used where time.cfl is not given; a method not named gets time.cfl's "
-                    "default (docs/time-step.md)")
+        description="the step factor per method.name (e.g. {mls = 0.3}), used where "
+                    "time.cfl is not given; a method not named gets time.cfl's default "
+                    "(docs/time-step.md)")
     output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
     snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
     max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
