@@ -234,8 +234,8 @@ def corrected_stress_pass(sigma, C, L, x, v, mass, rho, dt, Q, vol, T, nb):
     what the momentum pass gathers from the neighbours).
 
     Why one row: momentum_pass reads 18 numbers of each pair's far end j; from six arrays
-    they lie on about eight cache lines, from one row on two or three. On the 0.125 m sheet
-    the momentum pass took half the time that way (benchmarks/README.md)."""
+    they lie on about eight cache lines, from one row on two or three. What it gains depends
+    on the machine's load (benchmarks/README.md, "Packed neighbour records")."""
     with_t = T.shape[0] > 0
     for i in prange(sigma.shape[0]):
         rho[i] *= math.exp(-(L[i, 0, 0] + L[i, 1, 1] + L[i, 2, 2]) * dt)

@@ -157,7 +157,8 @@ def mls_density_pass(L, x, v, mass, rho, dt, vol, nb):
     neighbour record nb[i] (the MB_* columns: x_i, v_i, L_i, V_i, rho_i, m_i) that
     mls_stabilization_pass reads. Why one row: that pass reads 18 numbers of each pair's far
     end; from six arrays they lie on about eight cache lines, from one row on two or three
-    (on the 0.125 m sheet the pass took half the time; benchmarks/README.md)."""
+    (what it gains depends on the machine's load: benchmarks/README.md, "Packed neighbour
+    records")."""
     for i in prange(rho.shape[0]):
         rho[i] *= math.exp(-(L[i, 0, 0] + L[i, 1, 1] + L[i, 2, 2]) * dt)
         vol[i] = mass[i] / rho[i]

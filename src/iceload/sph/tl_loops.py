@@ -269,8 +269,9 @@ def tl_pack_pass(ref, pts, fields, failed, law, hg, nb):
     Hourglass, nb (N, NB_WIDTH) out.
 
     Why: tl_force_pass reads 39 numbers of each bond's far end j. From nine arrays they lie
-    on about a dozen cache lines; from one row, on five. On the 0.125 m sheet this made the
-    force pass about twice as fast (benchmarks/README.md), for 312 bytes a particle."""
+    on about a dozen cache lines; from one row, on five. What it gains depends on the
+    machine's load: from none to twice as fast (benchmarks/README.md, "Packed neighbour
+    records"), for 312 bytes a particle."""
     X = ref.X
     x = pts.x
     v = pts.v
