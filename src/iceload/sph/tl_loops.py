@@ -24,6 +24,7 @@ from ..constitutive.ice import advance_particle_stress
 from ..constitutive.materials import MAT_C
 from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.gradient import invert_correction
+from .physics.mls import velocity_deviation
 from .physics.total_lagrangian import hourglass_coefficient, inverse3
 from .physics.viscosity import monaghan_pi
 
@@ -387,24 +388,6 @@ def tl_force_pass(nb, skip, rho0, pairs, kern, law, visc, hg, dt, out):
             qi20 = ri[NB_Q + 6]
             qi21 = ri[NB_Q + 7]
             qi22 = ri[NB_Q + 8]
-            fi00 = ri[NB_F]
-            fi01 = ri[NB_F + 1]
-            fi02 = ri[NB_F + 2]
-            fi10 = ri[NB_F + 3]
-            fi11 = ri[NB_F + 4]
-            fi12 = ri[NB_F + 5]
-            fi20 = ri[NB_F + 6]
-            fi21 = ri[NB_F + 7]
-            fi22 = ri[NB_F + 8]
-            di00 = ri[NB_FD]
-            di01 = ri[NB_FD + 1]
-            di02 = ri[NB_FD + 2]
-            di10 = ri[NB_FD + 3]
-            di11 = ri[NB_FD + 4]
-            di12 = ri[NB_FD + 5]
-            di20 = ri[NB_FD + 6]
-            di21 = ri[NB_FD + 7]
-            di22 = ri[NB_FD + 8]
             hg_i = ri[NB_HG]
             tiny = 1e-24 * h * h
             for p in range(offsets[i], offsets[i] + pair_n[i]):
@@ -445,27 +428,17 @@ def tl_force_pass(nb, skip, rho0, pairs, kern, law, visc, hg, dt, out):
                 pv += fv * vdx
                 # hourglass, on bonds whose ends are not cut and not failed (unless KEEP/CRUSHED)
                 # eps = dx - Fbar d  (dx = x_i - x_j = -(x_j - x_i), d = X_i - X_j)
-                ep0 = x0 - 0.5 * ((fi00 + rj[NB_F]) * d0 + (fi01 + rj[NB_F + 1]) * d1
-                                  + (fi02 + rj[NB_F + 2]) * d2)
-                ep1 = x1 - 0.5 * ((fi10 + rj[NB_F + 3]) * d0 + (fi11 + rj[NB_F + 4]) * d1
-                                  + (fi12 + rj[NB_F + 5]) * d2)
-                ep2 = x2 - 0.5 * ((fi20 + rj[NB_F + 6]) * d0 + (fi21 + rj[NB_F + 7]) * d1
-                                  + (fi22 + rj[NB_F + 8]) * d2)
+                ep0, ep1, ep2 = velocity_deviation(x0, x1, x2, d0, d1, d2, ri, rj, NB_F)
                 w0 = cw * shape_w(q0, kind)
                 kap = hg_i * rj[NB_HG] * hourglass_coefficient(stab, E, v0i, v0j, w0, r0)
                 a0 -= kap * inv_mi * ep0
                 a1 -= kap * inv_mi * ep1
                 a2 -= kap * inv_mi * ep2
                 # mid-step error eps - dt/2 deps, deps = (v_i - v_j) - 1/2 (dF_i + dF_j) d
-                h0 = ep0 - 0.5 * dt * (u0 - 0.5 * (
-                    (di00 + rj[NB_FD]) * d0 + (di01 + rj[NB_FD + 1]) * d1
-                    + (di02 + rj[NB_FD + 2]) * d2))
-                h1 = ep1 - 0.5 * dt * (u1 - 0.5 * (
-                    (di10 + rj[NB_FD + 3]) * d0 + (di11 + rj[NB_FD + 4]) * d1
-                    + (di12 + rj[NB_FD + 5]) * d2))
-                h2 = ep2 - 0.5 * dt * (u2 - 0.5 * (
-                    (di20 + rj[NB_FD + 6]) * d0 + (di21 + rj[NB_FD + 7]) * d1
-                    + (di22 + rj[NB_FD + 8]) * d2))
+                de0, de1, de2 = velocity_deviation(u0, u1, u2, d0, d1, d2, ri, rj, NB_FD)
+                h0 = ep0 - 0.5 * dt * de0
+                h1 = ep1 - 0.5 * dt * de1
+                h2 = ep2 - 0.5 * dt * de2
                 ph += kap * (h0 * u0 + h1 * u1 + h2 * u2)
         acc[i, 0] = a0
         acc[i, 1] = a1
