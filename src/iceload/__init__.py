@@ -6,9 +6,13 @@ Public API::
     result = iceload.run(case, out_dir="results/x")
     result.loads["Fx"], result.summary["peak_horizontal_force"]
 """
-from ._version import __version__
-from .config import CaseConfig, load_case
-from .errors import CaseError, IceloadError, RunInterrupted, SimulationBlowup
+from . import jit
+
+jit.configure()     # before any kernel is compiled (iceload/jit.py says why)
+
+from ._version import __version__  # noqa: E402
+from .config import CaseConfig, load_case  # noqa: E402
+from .errors import CaseError, IceloadError, RunInterrupted, SimulationBlowup  # noqa: E402
 
 version = __version__
 

@@ -11,7 +11,7 @@ few hundred nanoseconds.
 
 A pass reads the fields it needs into locals at its top, one field per statement
 (``x = pts.x``), before its ``prange`` loop, so that its loops are the same code as when the
-arrays were arguments (the same vectorisation). These are rules, not style: Numba's parallel
+arrays were arguments (the same machine code). These are rules, not style: Numba's parallel
 transform (0.61) silently loses stores into arrays reached through a namedtuple inside a
 ``prange`` body (numba issues 5872, 7135, 10338, open), also through a function inlined there
 with ``inline="always"``, and also through locals unpacked from several fields in one

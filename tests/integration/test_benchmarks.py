@@ -11,6 +11,8 @@ BENCH = Path(__file__).resolve().parents[2] / "benchmarks"
 
 # script -> arguments that make it tiny (a new script must add its line here)
 SMOKE = {
+    "bench_cache.py": ["--smoke", "--methods", "symmetric", "--vectorize", "0", "--advance", "1",
+                       "--steps", "1"],
     "bench_contact.py": ["--cases", "demo", "--repeat", "1", "--min-group", "10",
                          "--step-steps", "1"],
     "bench_contention.py": ["--end", "0.002", "--rounds", "1", "--only", "quiet, 1 thread",

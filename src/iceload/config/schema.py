@@ -240,7 +240,7 @@ class MethodSection(_Section):
     artificial_stress: float = Field(0.0, ge=0.0, le=1.0, description="Gray et al. epsilon (0 = off)")
     artificial_stress_exponent: int = Field(
         4, ge=1, le=31, description="Gray et al. n of (W/W(dp))^n; an integer, applied by "
-        "multiplications in the vectorised pair loop")
+        "multiplications in the branch-free pair loop")
     neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
     # each method's own options table ([method.symmetric], [method.mls], ...)
     symmetric: SymmetricOptions = SymmetricOptions()

@@ -7,9 +7,10 @@ results do not depend on thread scheduling. ``skip`` marks particles that left t
 
 Support list. The pair sums run over the support list (sph/support.py): the neighbours
 within the support plus a thin inner skin, kept between steps, so that the pair loops have no
-distance test. Pair loops with neither a branch nor a store are vectorised by LLVM (gathers,
-packed square roots and divisions); storing the kernel gradient for the momentum pass would
-stop that, and re-computing it measured faster than reading it back (and needs no memory).
+distance test. The pair loops have neither a branch nor a store, a form LLVM can vectorise
+(gathers, packed square roots and divisions); they are compiled scalar (iceload/jit.py: the
+vectorised code was no faster, and from Numba's cache up to 2.5x slower). The kernel
+gradient is re-computed in the momentum pass rather than stored (no memory for it).
 A pair that came to coincide after the list was built (r = 0) gets r floored at 1e-12 h: its
 x_i - x_j = 0, so it adds nothing.
 """
@@ -321,8 +322,8 @@ def momentum_pass(nb, Q, pairs, kern, law, visc, art, out):
     artificial_stress_pass); its exponent n is an integer (Gray's 4 by default), applied by
     multiplications: pow is a library call that would keep the loop scalar.
     The pairs are the support list (module docstring): a skipped particle has none. The test
-    on art_eps is outside the pair loops: a branch on it inside kept the loop from being
-    vectorised.
+    on art_eps is outside the pair loops (a branch on it inside kept the loop from being
+    vectorised, when it was; iceload/jit.py).
     nb (N, SB_WIDTH): the neighbour records of corrected_stress_pass (x, v, m, rho, V, P).
     Records: pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
     art ArtificialStress, out Rates (acc_i, visc_power_i).

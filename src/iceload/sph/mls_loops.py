@@ -46,8 +46,8 @@ def mls_deformation_pass(pts, pairs, kern, ql, ice, law, dt, out, work):
     and the crushed-layer work -> e_crush (crushed state crush), as in the symmetric
     formulation. The density is advanced afterwards (mls_density_pass).
     The sums run over the support list (sph/support.py: j not skipped, within the support
-    plus a thin skin, where W = 0) with no test and no store (W re-computed in every pass), so
-    that LLVM vectorises them (sph/loops.py).
+    plus a thin skin, where W = 0) with no test and no store (W re-computed in every pass;
+    sph/loops.py).
     """
     x = pts.x
     v = pts.v
@@ -265,7 +265,7 @@ def mls_stabilization_pass(nb, sigma, skip, pairs, kern, law, visc, stab_coef, o
                 t22 += g2 * d2
                 p_stab += g0 * e0 + g1 * e1 + g2 * e2
                 # Monaghan: x_i - x_j = -d, v_i - v_j = -u, grad_i W = fw (x_i - x_j); no
-                # branch (vectorised loop): Pi = 0 for receding pairs, r floored for a
+                # branch (branch-free loop): Pi = 0 for receding pairs, r floored for a
                 # coincident pair (d = 0: no force)
                 vdx = u0 * d0 + u1 * d1 + u2 * d2
                 pi_ij = monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rj[MB_RHO]), alpha, beta)

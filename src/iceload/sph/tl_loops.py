@@ -58,7 +58,7 @@ def tl_deformation_pass(ref, pts, pairs, kern, ice, law, dt, out, work):
     exactly (used by the hourglass energy bookkeeping of tl_force_pass).
     The bonds are the active ones (j not skipped, 0 < r0 < support) at
     pair_j[offsets[i] : offsets[i] + pair_n[i]] (sph/support.py, rebuilt when the skip mask
-    changes), which tl_force_pass reads too: both pair loops are free of tests (vectorised).
+    changes), which tl_force_pass reads too: both pair loops are free of tests.
     """
     X = ref.X
     rho0 = ref.rho0
@@ -336,9 +336,9 @@ def tl_force_pass(nb, skip, rho0, pairs, kern, law, visc, hg, dt, out):
     (central, antisymmetric; v_ij = v_i - v_j).
 
     The bonds are the step's active ones (tl_deformation_pass); the loop has no branch (the
-    hourglass condition is the factor hg_on_i hg_on_j of the records), so that LLVM
-    vectorises it. A current pair distance below 1e-12 h (coincident particles) is floored:
-    its viscous term is zero anyway (v_ij . dx = 0).
+    hourglass condition is the factor hg_on_i hg_on_j of the records; sph/loops.py). A
+    current pair distance below 1e-12 h (coincident particles) is floored: its viscous term is
+    zero anyway (v_ij . dx = 0).
     """
     offsets = pairs.offsets
     pair_j = pairs.j
