@@ -31,7 +31,6 @@ import os
 import pstats
 import sys
 import tempfile
-import time
 
 import common
 
@@ -48,14 +47,10 @@ def child(args):
     model, state, control, structure, solver = build_solver(case)
     dt = solver.stable_dt(state, case.time.cfl, 1.5)
     solver.initialize(state, control, dt)
-    for _ in range(args.advance):
-        solver.step(state, control, dt)
+    common.time_steps(solver, state, control, dt, args.advance)
     prof = cProfile.Profile()
     prof.enable()
-    t0 = time.perf_counter()
-    for _ in range(args.steps):
-        solver.step(state, control, dt)
-    wall = time.perf_counter() - t0
+    wall = common.time_steps(solver, state, control, dt, args.steps)
     prof.disable()
     stats = pstats.Stats(prof, stream=io.StringIO()).stats
     passes = {}
