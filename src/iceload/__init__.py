@@ -17,12 +17,13 @@ from .errors import CaseError, IceloadError, RunInterrupted, SimulationBlowup  #
 version = __version__
 
 
-def run(case, out_dir="results/run", progress=False, threads=None):
-    """Run a case (CaseConfig, built-in name or path) and return a RunResult."""
+def run(case, out_dir="results/run", progress=False, threads=None, overwrite=False):
+    """Run a case (CaseConfig, built-in name or path) and return a RunResult. A folder that
+    already holds a run is refused (CaseError) unless ``overwrite``."""
     from .simulation.runner import run_case
     if not isinstance(case, CaseConfig):
         case = load_case(case)
-    return run_case(case, out_dir, progress=progress, threads=threads)
+    return run_case(case, out_dir, progress=progress, threads=threads, overwrite=overwrite)
 
 
 __all__ = ["CaseConfig", "CaseError", "IceloadError", "RunInterrupted", "SimulationBlowup",

@@ -22,6 +22,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="continue the run in DIR from its checkpoint (--set time.end=T to "
                         "run on past its end)")
     r.add_argument("--out", default=None, help="output directory (default results/<case name>)")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace the run the output directory holds (refused without it)")
     r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set ice.spacing=0.25 (repeatable)")
     r.add_argument("--threads", type=int, default=None, help="number of threads")
@@ -98,9 +100,9 @@ def _cmd_run(args) -> int:
     ckpt = None
     if args.resume is not None:
         from .config import parse_override
-        if args.case is not None or args.out is not None:
+        if args.case is not None or args.out is not None or args.overwrite:
             raise CaseError("--resume DIR continues the run in DIR with its own case: give "
-                            "neither a case nor --out")
+                            "neither a case nor --out nor --overwrite")
         case, ckpt = resume_case(args.resume, dict(parse_override(s) for s in args.overrides))
         out = args.resume
     else:
@@ -116,7 +118,7 @@ def _cmd_run(args) -> int:
               f"iceload: {estimate(case, args.threads).line()}", file=sys.stderr)
     try:
         result = run_case(case, out, progress=not args.quiet, threads=args.threads,
-                          resume=ckpt)
+                          resume=ckpt, overwrite=args.overwrite)
     except SimulationBlowup as exc:
         raise SimulationBlowup(f"{exc}; results up to then are in {out}") from None
     except RunInterrupted as exc:

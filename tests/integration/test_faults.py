@@ -175,11 +175,38 @@ def test_a_reused_folder_keeps_no_frames_of_the_previous_run(tmp_path):
     assert len(list((out / "vtk").glob("particles_*.vtu"))) == 5
     (out / "notes.txt").write_text("mine")              # not ours: left alone
     second = iceload.load_case("demo", {"time.end": 0.002, "time.snapshot_interval": 0.002})
-    iceload.run(second, out)
+    with pytest.raises(CaseError, match="holds a completed run.*--overwrite"):
+        iceload.run(second, out)                        # never cleared without being asked
+    assert len(list((out / "vtk").glob("particles_*.vtu"))) == 5
+    iceload.run(second, out, overwrite=True)
     frames = sorted(p.name for p in (out / "vtk").glob("particles_*.vtu"))
     assert frames == ["particles_00000.vtu", "particles_00001.vtu"]
     assert (out / "notes.txt").read_text() == "mine"
     assert "particles_00004" not in (out / "particles.pvd").read_text()
+
+
+def test_repeating_the_command_of_a_killed_run_keeps_it_resumable(tmp_path, capsys):
+    """The same `iceload run ... --out DIR` again (a re-queued batch job) used to wipe the
+    killed run's checkpoint and rows. It is refused naming --resume and --overwrite, the
+    files untouched, and the run still resumes; --overwrite is the only way to clear it."""
+    out = tmp_path / "r"
+    cmd = ["run", "demo", "--quiet", "--out", str(out), "--set", "time.end=0.02",
+           "--set", "time.snapshot_interval=0", "--set", "time.checkpoint_interval=0.002"]
+    proc = subprocess.run([sys.executable, "-c", "import sys; from iceload.cli import main; "
+                           f"sys.exit(main({cmd + ['--set', 'time.max_steps=40']!r}))"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    (out / "summary.json").unlink()                     # as a SIGKILL leaves it: no summary
+    before = {n: (out / n).read_bytes() for n in ("checkpoint.h5", "loads.csv")}
+    assert main(cmd) == 2
+    err = capsys.readouterr().err
+    assert "killed" in err and f"--resume {out}" in err and "--overwrite" in err
+    assert {n: (out / n).read_bytes() for n in before} == before
+    assert main(["run", "--quiet", "--resume", str(out), "--set", "time.max_steps=0"]) == 0
+    assert json.loads((out / "summary.json").read_text())["status"] == "completed"
+    assert main(cmd) == 2                               # a completed run is as precious
+    assert "holds a completed run" in capsys.readouterr().err
+    assert main(cmd + ["--overwrite"]) == 0
 
 
 def test_estimate_before_allocating():

@@ -65,7 +65,7 @@ def test_a_hand_edited_run_is_not_reused(study, tmp_path):
     the run's checksums no longer match, so the study runs it again."""
     import shutil
     from iceload.simulation.run_folder import check_seal
-    from iceload.studies.paper import reusable
+    from iceload.studies.paper import folder_action, reusable
     out, specs, _, _ = study
     spec = specs[0]
     for edit in ("summary", "loads", "list"):
@@ -85,6 +85,8 @@ def test_a_hand_edited_run_is_not_reused(study, tmp_path):
             (run / "summary.json").write_text(json.dumps([summary]))
             assert "not a JSON object" in check_seal(run)[1]
         assert reusable(spec, run) is None
+        action = folder_action(spec, run)           # said on the console before it runs
+        assert action.startswith("replaces ") and check_seal(run)[1] in action
 
 
 def test_a_killed_run_is_resumed_from_its_checkpoint(study, tmp_path):
@@ -98,7 +100,9 @@ def test_a_killed_run_is_resumed_from_its_checkpoint(study, tmp_path):
     stopped = run_case(spec.case().with_overrides({"time.max_steps": 1500}),
                        part / spec.name, threads=1)
     assert stopped.summary["status"] == "stopped"
-    [o] = execute([spec], part, workers=1, progress=lambda s: None)
+    said = []
+    [o] = execute([spec], part, workers=1, progress=said.append)
+    assert any("resumes from its checkpoint at t = " in line for line in said), said
     assert o.status == "completed", o.message
     assert o.summary["resumed_at"] == [pytest.approx(stopped.summary["end_time"])]
     assert (part / spec.name / "loads.csv").read_bytes() == \

@@ -1,5 +1,6 @@
-"""The run folder: one run at a time in it (a lock), what a run writes there (cleared before
-a new run), the seal over its outputs (checksums recorded in the summary, so that a study
+"""The run folder: one run at a time in it (a lock), what a run writes there (never cleared
+without being asked: ``previous_run`` says what a folder holds, a new run into it needs
+``overwrite``), the seal over its outputs (checksums recorded in the summary, so that a study
 reuses a run only as it was written) and strict, atomic JSON."""
 from __future__ import annotations
 
@@ -67,6 +68,48 @@ def acquire_output(out: Path) -> Path:
                        "started": time.strftime("%Y-%m-%dT%H:%M:%S")}, fh)
         return lock
     raise CaseError(f"output folder {str(out)!r}: cannot take its lock {LOCK_FILE}")
+
+
+def previous_run(out: Path) -> str | None:
+    """What an earlier run left in ``out``, in words ("a completed run to t = 2 s", "a run
+    stopped at t = 0.8 s (killed), with its checkpoint"), or None when it holds none."""
+    out = Path(out)
+    present = [n for n in RUN_OUTPUTS if (out / n).exists()]
+    present += [f.name for p in RUN_FRAMES for f in (out / "vtk").glob(p)]
+    if not present:
+        return None
+    try:
+        summary = json.loads((out / "summary.json").read_text())
+        summary = summary if isinstance(summary, dict) else {}
+    except (OSError, ValueError):
+        summary = {}
+    status = summary.get("status")
+    end = summary.get("end_time")
+    ckpt = (out / "checkpoint.h5").exists()
+    if status == "completed":
+        what = "a completed run" + (f" to t = {end:.6g} s" if isinstance(end, (int, float))
+                                    else "")
+    elif status:
+        what = f"a {status.replace('_', ' ')} run"
+    elif ckpt:
+        what = "a run that was killed (no summary)"
+    else:
+        what = "the outputs of an earlier run (" + ", ".join(present[:3]) + \
+            (", ..." if len(present) > 3 else "") + ")"
+    return what + (", with its checkpoint" if ckpt else "")
+
+
+def refuse_overwrite(out: Path, held: str) -> CaseError:
+    """The one line for a new run into a folder that holds one (``previous_run``)."""
+    ckpt = (Path(out) / "checkpoint.h5").exists()
+    completed = held.startswith("a completed run")
+    go_on = ""
+    if ckpt and completed:
+        go_on = f"run it on with iceload run --resume {out} --set time.end=<later end>, or "
+    elif ckpt:
+        go_on = f"continue it with iceload run --resume {out}, or "
+    return CaseError(f"output folder {str(out)!r} holds {held}: {go_on}replace it with "
+                     "--overwrite (overwrite=True in iceload.run), or choose another --out")
 
 
 def clear_previous_run(out: Path) -> None:

@@ -29,7 +29,8 @@ from ..sph.solver import sph_solver
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
 from .reference_loads import crushing_references, crushing_summary, sloping_references
-from .run_folder import acquire_output, clear_previous_run, seal, write_json
+from .run_folder import (acquire_output, clear_previous_run, previous_run, refuse_overwrite, seal,
+                         write_json)
 from .threads import ThreadGovernor
 
 
@@ -116,9 +117,11 @@ class _Signals:
 
 
 def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
-             resume=None) -> RunResult:
+             resume=None, overwrite: bool = False) -> RunResult:
     """Run ``case`` into ``out_dir``. ``resume``: a checkpoint (checkpoint.read, of this
-    case: see ``resume_case``) to continue from instead of starting at t = 0.
+    case: see ``resume_case``) to continue from instead of starting at t = 0. A folder that
+    holds a run (completed, stopped or killed) is refused (CaseError, exit 2) unless
+    ``overwrite``: a run is never cleared without being asked.
 
     A run stopped by SIGINT or SIGTERM writes its outputs (and a checkpoint) and then raises
     RunInterrupted (a KeyboardInterrupt) carrying the result, so that a loop of runs stops
@@ -136,6 +139,9 @@ def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
             previous[sig] = signal.signal(sig, signals)
     try:
         if resume is None:
+            held = previous_run(out)
+            if held is not None and not overwrite:
+                raise refuse_overwrite(out, held)
             clear_previous_run(out)
         else:                                    # the summary of the run so far goes
             (out / "summary.json").unlink(missing_ok=True)

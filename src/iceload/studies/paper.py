@@ -280,8 +280,10 @@ def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
         # a run killed before it finished goes on from its last checkpoint (one that finished
         # but is not reusable, its outputs changed say, is run again from the start)
         finished = _read_summary(out).get("status") == "completed"
+        # the study manages its folders (execute says on the console what it replaces)
         result = run_case(case, out, progress=False, threads=threads,
-                          resume=None if finished else compatible_checkpoint(case, out))
+                          resume=None if finished else compatible_checkpoint(case, out),
+                          overwrite=True)
         s = result.summary
         return RunOutcome(spec, s.get("status", "completed"), s, s.get("message", ""),
                           time.perf_counter() - t0)
@@ -294,6 +296,27 @@ def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
         out.mkdir(parents=True, exist_ok=True)
         (out / "error.txt").write_text(msg + "\n\n" + traceback.format_exc())
         return RunOutcome(spec, "failed", _read_summary(out), msg, time.perf_counter() - t0)
+
+
+def folder_action(spec: RunSpec, run_dir: Path) -> str:
+    """What the study does with a run folder it cannot reuse, in words ('' if it is empty)."""
+    from ..simulation.checkpoint import compatible_checkpoint
+    from ..simulation.run_folder import check_seal, previous_run
+    held = previous_run(run_dir)
+    if held is None:
+        return ""
+    summary, changed = check_seal(run_dir)
+    if _read_summary(run_dir).get("status") != "completed":      # as run_one decides
+        try:
+            ckpt = compatible_checkpoint(spec.case(), run_dir)
+        except Exception:
+            ckpt = None
+        if ckpt is not None:
+            return f"resumes from its checkpoint at t = {ckpt.t:.6g} s ({run_dir})"
+    why = changed or ("its settings or the code changed" if summary is not None
+                      and summary.get("status") == "completed"
+                      else f"it is {summary.get('status')}" if summary is not None else "")
+    return f"replaces {held} ({why}) in {run_dir}"
 
 
 def _read_summary(out: Path) -> dict:
@@ -319,6 +342,9 @@ def execute(specs, out_dir, workers: int = 2, scheduler: str | None = None,
             progress(f"{spec.name:28s} reused ({out / spec.name})")
         else:
             todo.append(spec)
+            action = folder_action(spec, out / spec.name)
+            if action:
+                progress(f"{spec.name:28s} {action}")
     if todo:
         for o in _dask_map(todo, out, workers, scheduler, threads, progress):
             outcomes[o.spec.name] = o
