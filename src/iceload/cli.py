@@ -1,15 +1,17 @@
 """Command line: iceload run | validate | verify | paper | sweep | export | cases | info.
 
 User errors (bad case, bad override, missing file) print one line and exit 2; a numerical
-blow-up prints its message and exits 3; everything written until then is kept.
+blow-up prints its message and exits 3; a write that failed (disk full) exits 4; everything
+written until then is kept.
 """
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 
 from .config.methods import METHOD_NAMES
-from .errors import CaseError, IceloadError, SimulationBlowup
+from .errors import CaseError, IceloadError, OutputWriteFailed, SimulationBlowup
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -121,6 +123,11 @@ def _cmd_run(args) -> int:
                           resume=ckpt, overwrite=args.overwrite)
     except SimulationBlowup as exc:
         raise SimulationBlowup(f"{exc}; results up to then are in {out}") from None
+    except OutputWriteFailed as exc:
+        resume = (f"; once there is room, continue it with iceload run --resume {out}"
+                  if case.time.checkpoint_interval > 0 else "")
+        raise OutputWriteFailed(f"{exc}; the run stopped (status write_failed), results up to "
+                                f"then are in {out}{resume}") from None
     except RunInterrupted as exc:
         print(f"iceload: {exc.message}; the figures cover the run so far; results in {out}"
               + ("; continue with iceload run --resume " + str(out)
@@ -152,6 +159,10 @@ def _cmd_run(args) -> int:
         print(f"iceload: warning: {w}", file=sys.stderr)
     return RUN_EXIT.get(s["status"], 1)
 
+
+# a write that failed (disk full, quota, file-size limit): exit 4, the run resumable
+WRITE_FAILED_EXIT = 4
+_NO_ROOM = {errno.ENOSPC, errno.EFBIG, errno.EDQUOT}
 
 # exit status of `iceload run` by the run's status (a blow-up exits 3 through its exception)
 RUN_EXIT = {"completed": 0, "stopped": 0, "interrupted": 130, "terminated": 143}
@@ -310,10 +321,17 @@ def main(argv=None) -> int:
     except SimulationBlowup as exc:
         print(f"iceload: simulation blew up: {exc}", file=sys.stderr)
         return 3
+    except OutputWriteFailed as exc:
+        print(f"iceload: error: {exc}", file=sys.stderr)
+        return WRITE_FAILED_EXIT
     except IceloadError as exc:
         print(f"iceload: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
+        if exc.errno in _NO_ROOM:          # a write that did not fit: not bad input
+            print(f"iceload: error: cannot write {exc.filename or 'an output'}: "
+                  f"{exc.strerror}", file=sys.stderr)
+            return WRITE_FAILED_EXIT
         print(f"iceload: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:      # verify, paper: the run in progress wrote its files

@@ -30,6 +30,11 @@ class RunInterrupted(KeyboardInterrupt):
         return 143 if self.result.summary.get("status") == "terminated" else 130
 
 
+class OutputWriteFailed(IceloadError):
+    """Writing a row, a frame or a checkpoint failed (disk full, quota, file-size limit): the
+    run stopped with status ``write_failed``, its previous checkpoint kept (exit 4)."""
+
+
 class SymmetryLost(SimulationBlowup):
     """A half model (case.symmetry) can no longer stand for the whole: ice without a mirror
     image came near the symmetry plane. The run stops with its outputs, as after a blow-up."""

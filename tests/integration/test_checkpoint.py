@@ -314,3 +314,105 @@ def test_the_thread_count_changes_no_bit(tmp_path, monkeypatch):
     assert switching.summary["thread_switches"] >= 4
     _same_outputs(tmp_path / "one", tmp_path / "two")
     _same_outputs(tmp_path / "one", tmp_path / "auto")
+
+
+def _flip_byte(path, dataset, index=3):
+    """Flip one byte inside ``dataset``'s stored data (contiguous: its file offset)."""
+    import h5py
+    with h5py.File(path, "r") as f:
+        ds = f[dataset]
+        offset = ds.id.get_offset()
+        assert offset is not None and ds.nbytes > index
+    with open(path, "r+b") as fh:
+        fh.seek(offset + index)
+        b = fh.read(1)
+        fh.seek(offset + index)
+        fh.write(bytes([b[0] ^ 0x10]))
+
+
+def test_a_flipped_byte_in_a_checkpoint_is_refused(stopped_run, tmp_path, capsys):
+    """A flipped byte in the load history resumed to "completed" with a 1.55e302 N peak, one
+    in a stress to rows that differ from a straight run: every dataset carries its SHA-256,
+    and a damaged one is named and refused (exit 2)."""
+    import h5py
+    import shutil
+    with h5py.File(stopped_run / checkpoint.CHECKPOINT_FILE, "r") as f:
+        names = []
+        f["arrays"].visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset)
+                               and o.nbytes > 8 else None)
+    history = next(n for n in names if n.startswith("history/"))
+    stress = next(n for n in names if n.startswith("state/") and "stress" in n)
+    for name in (history, stress):
+        run = tmp_path / name.replace("/", "_")
+        shutil.copytree(stopped_run, run)
+        _flip_byte(run / checkpoint.CHECKPOINT_FILE, f"arrays/{name}")
+        assert main(["run", "--quiet", "--resume", str(run), "--set", "time.max_steps=0"]) == 2
+        err = capsys.readouterr().err
+        assert "is damaged" in err and f"arrays/{name}" in err
+        assert compatible_checkpoint(iceload.load_case("demo", SMALL), run) is None
+    run = tmp_path / "removed"
+    shutil.copytree(stopped_run, run)
+    with h5py.File(run / checkpoint.CHECKPOINT_FILE, "r+") as f:
+        del f[f"arrays/{history}"]
+    with pytest.raises(CaseError, match="not those it was written with"):
+        checkpoint.read(run / checkpoint.CHECKPOINT_FILE)
+
+
+def _limited(limit_bytes):
+    """A child process whose files may not grow past ``limit_bytes`` (RLIMIT_FSIZE: a write
+    past it fails with EFBIG, as on a full disk)."""
+    import resource
+
+    def cap():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit_bytes, limit_bytes))
+    return cap
+
+
+def test_a_checkpoint_that_does_not_fit_keeps_the_previous_one(tmp_path):
+    """A checkpoint write that fails (the disk full) gave two h5py tracebacks, a .tmp left and
+    no summary. Now the previous checkpoint stays, the temporary file goes, the summary says
+    write_failed and the exit is 4; with room again the run resumes to the straight rows."""
+    part = tmp_path / "part"
+    sets = [a for k, v in {**SMALL, "time.snapshot_interval": 0.0}.items()
+            for a in ("--set", f"{k}={v}")]
+    first = subprocess.run([sys.executable, "-m", "iceload.cli", "run", "--quiet", "--threads",
+                            "1", "--out", str(part), *sets, "--set", "time.max_steps=400"],
+                           capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    ck = part / checkpoint.CHECKPOINT_FILE
+    t_first = checkpoint.read(ck).t
+    size = ck.stat().st_size
+    assert (part / "loads.csv").stat().st_size < size // 2
+    proc = subprocess.run([sys.executable, "-m", "iceload.cli", "run", "--quiet", "--threads",
+                           "1", "--resume", str(part), "--set", "time.max_steps=0"],
+                          capture_output=True, text=True, timeout=600,
+                          preexec_fn=_limited(size // 2))
+    assert proc.returncode == 4, proc.stderr
+    assert "writing the checkpoint" in proc.stderr and "the previous checkpoint is kept" \
+        in proc.stderr and f"--resume {part}" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not (part / (checkpoint.CHECKPOINT_FILE + ".tmp")).exists()
+    assert checkpoint.read(ck).t == t_first
+    assert json.loads((part / "summary.json").read_text())["status"] == "write_failed"
+    assert main(["run", "--quiet", "--threads", "1", "--resume", str(part),
+                 "--set", "time.max_steps=0"]) == 0
+    run_case(iceload.load_case("demo", {**SMALL, "time.snapshot_interval": 0.0}),
+             tmp_path / "straight", threads=1)
+    _same_outputs(tmp_path / "straight", part)
+
+
+def test_rows_that_do_not_fit_exit_4_naming_the_file(tmp_path):
+    """A CSV row write that fails exited 2 ("bad input") with no path."""
+    out = tmp_path / "r"
+    proc = subprocess.run([sys.executable, "-m", "iceload.cli", "run", "demo", "--quiet",
+                           "--out", str(out), "--set", "time.end=0.03",
+                           "--set", "time.output_interval=1e-4",
+                           "--set", "time.snapshot_interval=0",
+                           "--set", "time.checkpoint_interval=0"],
+                          capture_output=True, text=True, timeout=600,
+                          preexec_fn=_limited(20_000))
+    assert proc.returncode == 4, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert "energy.csv" in proc.stderr or "loads.csv" in proc.stderr
+    assert json.loads((out / "summary.json").read_text())["status"] == "write_failed"

@@ -65,12 +65,20 @@ class RowWriter:
         self._csv = csv.writer(fh)
 
     def row(self, values):
-        self._csv.writerow([f"{float(v):.9g}" for v in values])
-        self._fh.flush()
+        try:
+            self._csv.writerow([f"{float(v):.9g}" for v in values])
+            self._fh.flush()
+        except OSError as exc:                   # disk full, quota, file-size limit
+            from ..errors import OutputWriteFailed
+            raise OutputWriteFailed(f"writing {self.path} failed ({exc.strerror or exc})") \
+                from None
 
     def close(self):
         if self._fh is not None:
-            self._fh.close()
+            try:
+                self._fh.close()
+            except OSError:           # the rows that did not fit: the write already failed
+                pass
             self._fh = None
 
 
@@ -95,10 +103,16 @@ class EnergyWriter(RowWriter):
         self.row([frame.t] + [e[k] for k in self.columns[1:]])
 
 
-def read_csv(path) -> dict:
-    """Read one of our CSV files into {column: numpy array}."""
+def read_csv(path, partial: bool = False) -> dict:
+    """Read one of our CSV files into {column: numpy array}; ``partial``: skip a last row cut
+    short (a write that failed part way)."""
+    import warnings
+
     import numpy as np
-    data = np.genfromtxt(path, delimiter=",", names=True, ndmin=1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")          # the skipped row is reported by the caller
+        data = np.genfromtxt(path, delimiter=",", names=True, ndmin=1,
+                             invalid_raise=not partial)
     if data.size == 0:
         with open(path) as fh:
             cols = fh.readline().strip().split(",")

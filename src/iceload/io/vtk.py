@@ -55,6 +55,14 @@ class VTKWriter:
         self.vtk_dir.mkdir(parents=True, exist_ok=True)
 
     def write(self, frame):
+        try:
+            self._write(frame)
+        except OSError as exc:                   # disk full, quota, file-size limit
+            from ..errors import OutputWriteFailed
+            raise OutputWriteFailed(f"writing the frame {exc.filename or self.vtk_dir} failed "
+                                    f"({exc.strerror or exc})") from None
+
+    def _write(self, frame):
         k = len(self.entries)
         name = f"particles_{k:05d}.vtu"
         x = frame.state.position

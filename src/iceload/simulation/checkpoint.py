@@ -22,11 +22,17 @@ resumed from a checkpoint writes the same rows as one run straight through (test
 a case (`iceload run --resume`, and the study resuming its killed runs).
 
 The file is written to ``checkpoint.h5.tmp`` and renamed over ``checkpoint.h5``: a run killed
-while writing leaves the previous checkpoint whole.
+while writing leaves the previous checkpoint whole, and a write that fails (disk full) removes
+the temporary file and raises OutputWriteFailed, the previous checkpoint kept.
+
+Every dataset carries the SHA-256 of its contents (dtype, shape and bytes) and the file the
+SHA-256 of the list of them: whatever the layout grows to hold, a flipped byte anywhere in a
+dataset, or a dataset removed or added, is found on reading (``read``) and named.
 """
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
 import os
 import tomllib
@@ -37,10 +43,10 @@ import numpy as np
 from .._version import __version__
 from ..config.loader import apply_overrides, run_identity, validate_case, with_overrides
 from ..config.schema import CaseConfig
-from ..errors import CaseError
+from ..errors import CaseError, OutputWriteFailed
 
 CHECKPOINT_FILE = "checkpoint.h5"
-FORMAT = 1
+FORMAT = 2          # 2: every dataset with its SHA-256 (format 1 had none)
 _SCALARS = (bool, int, float, str, type(None))
 
 
@@ -109,24 +115,55 @@ def collect(roots: dict):
     return arrays, scalars, aliases
 
 
+def _digest(value) -> str:
+    """SHA-256 of a dataset's contents as written and as read back: a string's UTF-8 bytes
+    (h5py returns bytes), an array's dtype, shape and bytes."""
+    if isinstance(value, str):
+        value = value.encode()
+    if isinstance(value, bytes):
+        return hashlib.sha256(value).hexdigest()
+    a = np.ascontiguousarray(value)
+    h = hashlib.sha256(f"{a.dtype.str}{a.shape}".encode())
+    h.update(a.reshape(-1).view(np.uint8).data)
+    return h.hexdigest()
+
+
+def _list_digest(digests: dict) -> str:
+    return hashlib.sha256("\n".join(f"{k} {v}" for k, v in sorted(digests.items()))
+                          .encode()).hexdigest()
+
+
 def write(path: Path, roots: dict, meta: dict) -> None:
-    """Write a checkpoint of ``roots`` with ``meta`` (JSON-able) atomically at ``path``."""
+    """Write a checkpoint of ``roots`` with ``meta`` (JSON-able) atomically at ``path``,
+    every dataset with its digest. A failed write (disk full, a file-size limit) removes the
+    temporary file and raises OutputWriteFailed: the previous checkpoint stays."""
     import h5py
     arrays, scalars, aliases = collect(roots)
     tmp = path.with_name(path.name + ".tmp")
-    with h5py.File(tmp, "w") as f:
-        f.attrs["format"] = FORMAT
-        f.attrs["version"] = __version__
-        # JSON as string datasets (attributes are limited to 64 kB)
-        f.create_dataset("meta", data=json.dumps(meta, allow_nan=True))
-        f.create_dataset("scalars", data=json.dumps(scalars, allow_nan=True))
-        f.create_dataset("aliases", data=json.dumps(aliases))
-        g = f.create_group("arrays")
-        for p, a in arrays.items():
-            g.create_dataset(p, data=a)
-        f.flush()
-        os.fsync(f.id.get_vfd_handle())
-    os.replace(tmp, path)
+    digests = {}
+    try:
+        with h5py.File(tmp, "w") as f:
+            f.attrs["format"] = FORMAT
+            f.attrs["version"] = __version__
+            # JSON as string datasets (attributes are limited to 64 kB)
+            texts = {"meta": json.dumps(meta, allow_nan=True),
+                     "scalars": json.dumps(scalars, allow_nan=True),
+                     "aliases": json.dumps(aliases)}
+            for name, text in texts.items():
+                f.create_dataset(name, data=text).attrs["sha256"] = digests[name] = \
+                    _digest(text)
+            g = f.create_group("arrays")
+            for p, a in arrays.items():
+                g.create_dataset(p, data=a).attrs["sha256"] = digests[f"arrays/{p}"] = \
+                    _digest(a)
+            f.attrs["sha256"] = _list_digest(digests)
+            f.flush()
+            os.fsync(f.id.get_vfd_handle())
+        os.replace(tmp, path)
+    except (OSError, RuntimeError) as exc:       # h5py reports a failed write as either
+        tmp.unlink(missing_ok=True)
+        raise OutputWriteFailed(f"writing the checkpoint {path} failed ({exc}); the previous "
+                                "checkpoint is kept") from None
 
 
 @dataclasses.dataclass
@@ -156,22 +193,37 @@ def read(path: Path) -> Checkpoint:
                         "first)")
     try:
         with h5py.File(path, "r") as f:
-            if int(f.attrs.get("format", -1)) != FORMAT:
-                raise CaseError(f"{path.name}: not an iceload checkpoint of format {FORMAT}")
+            fmt = int(f.attrs.get("format", -1))
+            if fmt != FORMAT:
+                raise CaseError(f"{path.name}: not an iceload checkpoint of format {FORMAT}"
+                                + (" (format 1, written by an earlier iceload without digests, "
+                                   "cannot be verified)" if fmt == 1 else ""))
             version = str(f.attrs.get("version", "?"))
             if version != __version__:
                 raise CaseError(f"{path.name} was written by iceload {version}; this is "
                                 f"{__version__}: a checkpoint resumes only with the code that "
                                 "wrote it")
-            meta = json.loads(f["meta"][()])
-            scalars = json.loads(f["scalars"][()])
-            aliases = json.loads(f["aliases"][()])
-            arrays = {}
-            f["arrays"].visititems(lambda name, obj: arrays.__setitem__(name, obj[()])
-                                   if isinstance(obj, h5py.Dataset) else None)
+            data = {}
+            f.visititems(lambda name, obj: data.__setitem__(name, obj)
+                         if isinstance(obj, h5py.Dataset) else None)
+            digests = {}
+            for name, ds in sorted(data.items()):
+                value = ds[()]
+                digests[name] = _digest(value)
+                if ds.attrs.get("sha256") != digests[name]:
+                    raise CaseError(f"{path} is damaged: dataset {name!r} does not match its "
+                                    "SHA-256 (a changed byte); it cannot be resumed from")
+                data[name] = value
+            if f.attrs.get("sha256") != _list_digest(digests):
+                raise CaseError(f"{path} is damaged: its datasets are not those it was written "
+                                "with (one removed, added or renamed)")
+            meta = json.loads(data["meta"])
+            scalars = json.loads(data["scalars"])
+            aliases = json.loads(data["aliases"])
+            arrays = {k[len("arrays/"):]: v for k, v in data.items() if k.startswith("arrays/")}
     except CaseError:
         raise
-    except (OSError, KeyError, ValueError) as exc:
+    except (OSError, KeyError, ValueError, TypeError) as exc:
         raise CaseError(f"{path}: cannot read the checkpoint ({exc})") from None
     return Checkpoint(path, meta, scalars, aliases, arrays)
 

@@ -15,7 +15,8 @@ from .._version import __version__
 from ..config.loader import case_to_toml
 from ..config.methods import method_spec
 from ..config.schema import CaseConfig
-from ..errors import CaseError, RunInterrupted, SimulationBlowup, SymmetryLost
+from ..errors import (CaseError, OutputWriteFailed, RunInterrupted, SimulationBlowup,
+                      SymmetryLost)
 from ..io.base import Frame
 from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
@@ -345,6 +346,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             status = "symmetry_lost"
         if "at t =" not in message:
             message += f" at t = {state.t:.6g} s (step {state.step})"
+    except OutputWriteFailed as exc:   # disk full: the previous checkpoint is kept
+        status, message = "write_failed", f"{exc} at t = {state.t:.6g} s (step {state.step})"
     except KeyboardInterrupt:          # a second Ctrl-C: at once, mid-step (no checkpoint)
         status, message = "interrupted", f"interrupted (SIGINT) at t = {state.t:.6g} s"
     finally:
@@ -356,8 +359,9 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
         pressure.close()
 
     wall = loop.wall_before + time.perf_counter() - wall0
-    loads = read_csv(out / "loads.csv")
-    energy = read_csv(out / "energy.csv")
+    cut = status == "write_failed"            # a row may have been cut short
+    loads = read_csv(out / "loads.csv", partial=cut)
+    energy = read_csv(out / "energy.csv", partial=cut)
     figures = history.figures(_drive_depth(case, control),
                               _width_info(case, structure, model.dim))
     summary = _summary(case, model, state, solver, energy, wall, dt_stable, figures,
@@ -375,6 +379,12 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary.update(solver.summary(state))    # the method's own (FEM: elements, erosion, ...)
     summary["warnings"] = case.warnings() + _warnings(
         summary, float(np.linalg.norm(case.ice.drift_velocity)))
+    if status == "write_failed":     # the disk is full: the summary if it fits, no figures
+        try:
+            write_json(out / "summary.json", seal(summary, out))
+        except OSError:
+            (out / "summary.json.tmp").unlink(missing_ok=True)
+        raise OutputWriteFailed(message)
     write_json(out / "summary.json", seal(summary, out))
     title = f"{case.case.name} - {case.method.name}, spacing {case.ice.spacing:g} m"
     if status != "completed":

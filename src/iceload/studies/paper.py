@@ -270,7 +270,7 @@ def reusable(spec: RunSpec, run_dir: Path):
 
 def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
     """Run one cell (in a Dask worker or here); never raises: failures are outcomes."""
-    from ..errors import SimulationBlowup
+    from ..errors import OutputWriteFailed, SimulationBlowup
     from ..simulation.checkpoint import compatible_checkpoint
     from ..simulation.runner import run_case
     t0 = time.perf_counter()
@@ -287,9 +287,10 @@ def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
         s = result.summary
         return RunOutcome(spec, s.get("status", "completed"), s, s.get("message", ""),
                           time.perf_counter() - t0)
-    except SimulationBlowup as exc:     # or SymmetryLost: the summary says which
-        summary = _read_summary(out)
-        return RunOutcome(spec, summary.get("status", "blown_up"), summary, str(exc),
+    except (SimulationBlowup, OutputWriteFailed) as exc:  # the summary says which (or a
+        summary = _read_summary(out)                       # full disk kept it from being written)
+        default = "write_failed" if isinstance(exc, OutputWriteFailed) else "blown_up"
+        return RunOutcome(spec, summary.get("status", default), summary, str(exc),
                           time.perf_counter() - t0)
     except Exception as exc:  # a failed cell is reported, the study goes on
         msg = f"{type(exc).__name__}: {exc}"
