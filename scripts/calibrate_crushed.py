@@ -117,10 +117,18 @@ def main(argv=None):
     if args.check_only is not None:
         check = run_all([args.check_only], args, len(args.trial) + 1)[0]
         err = check["mean_horizontal_force"] / target - 1.0
-        print(f"check at q_r = {args.check_only / 1e6:.3f} MPa: "
-              f"{check['mean_horizontal_force'] / 1e6:.3f} +- "
-              f"{(check['mean_horizontal_force_stderr'] or 0) / 1e6:.3f} MN against "
-              f"{target / 1e6:.3f} MN ({100 * err:+.1f} %)")
+        line = (f"check at q_r = {args.check_only / 1e6:.3f} MPa: "
+                f"{check['mean_horizontal_force'] / 1e6:.3f} +- "
+                f"{(check['mean_horizontal_force_stderr'] or 0) / 1e6:.3f} MN against "
+                f"ISO 19906:{ISO_EDITION} {target / 1e6:.3f} MN ({100 * err:+.1f} %)")
+        record = {"target_N": target, "iso19906_edition": ISO_EDITION, "C_R_Pa": args.c_r,
+                  "overrides": dict(spec(args.check_only, args, 0).fixed), "base": BASE,
+                  "method": args.method, "check": check, "check_error": err,
+                  "coefficients": coefficients(case),
+                  "wall_time_s": time.perf_counter() - t0, "version": iceload.__version__}
+        (out / "check.json").write_text(json.dumps(record, indent=2))
+        (out / "check.md").write_text(line + "\n")
+        print(line)
         return
     trials = run_all(args.trial, args)
     q = np.array([r["residual_strength"] for r in trials])
