@@ -17,13 +17,16 @@ from .errors import CaseError, IceloadError, RunInterrupted, SimulationBlowup  #
 version = __version__
 
 
-def run(case, out_dir="results/run", progress=False, threads=None, overwrite=False):
+def run(case, out_dir="results/run", progress=False, threads=None, overwrite=False,
+        force=False):
     """Run a case (CaseConfig, built-in name or path) and return a RunResult. A folder that
-    already holds a run is refused (CaseError) unless ``overwrite``."""
+    already holds a run is refused (CaseError) unless ``overwrite``; a case whose work exceeds
+    the limit in particle-steps (or whose outputs do not fit on the disk) unless ``force``."""
     from .simulation.runner import run_case
     if not isinstance(case, CaseConfig):
         case = load_case(case)
-    return run_case(case, out_dir, progress=progress, threads=threads, overwrite=overwrite)
+    return run_case(case, out_dir, progress=progress, threads=threads, overwrite=overwrite,
+                    force=force)
 
 
 __all__ = ["CaseConfig", "CaseError", "IceloadError", "RunInterrupted", "SimulationBlowup",

@@ -26,6 +26,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default=None, help="output directory (default results/<case name>)")
     r.add_argument("--overwrite", action="store_true",
                    help="replace the run the output directory holds (refused without it)")
+    r.add_argument("--force", action="store_true",
+                   help="run a case whose work exceeds the limit in particle-steps, whose "
+                        "frames and checkpoints may not fit on the disk, or whose mesh is "
+                        "outside the range of widths ice loads (refused without it)")
     r.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a case key, e.g. --set ice.spacing=0.25 (repeatable)")
     r.add_argument("--threads", type=int, default=None, help="number of threads")
@@ -58,6 +62,8 @@ def _parser() -> argparse.ArgumentParser:
     pa.add_argument("--no-study-setting", action="store_true",
                     help="skip the runs with the study's failed-particle setting (zero_stress) "
                          "that the report shows beside the crushed-ice model")
+    pa.add_argument("--force", action="store_true",
+                    help="run cases over the work limit (as iceload run --force)")
     where = pa.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, default=2,
                        help="local Dask worker processes, one run each (default 2)")
@@ -70,6 +76,8 @@ def _parser() -> argparse.ArgumentParser:
                     help="output directory (default results/sweeps/<name>)")
     sw.add_argument("--dry-run", action="store_true",
                     help="list the points and the cost estimate, run nothing")
+    sw.add_argument("--force", action="store_true",
+                    help="run points over the work limit (as iceload run --force)")
     swhere = sw.add_mutually_exclusive_group()
     swhere.add_argument("--workers", type=int, default=2,
                         help="local Dask worker processes, one run each (default 2)")
@@ -120,7 +128,7 @@ def _cmd_run(args) -> int:
               f"iceload: {estimate(case, args.threads).line()}", file=sys.stderr)
     try:
         result = run_case(case, out, progress=not args.quiet, threads=args.threads,
-                          resume=ckpt, overwrite=args.overwrite)
+                          resume=ckpt, overwrite=args.overwrite, force=args.force)
     except SimulationBlowup as exc:
         raise SimulationBlowup(f"{exc}; results up to then are in {out}") from None
     except OutputWriteFailed as exc:
@@ -177,7 +185,15 @@ def _cmd_validate(args) -> int:
     print(f"iceload: {est.line()}", file=sys.stderr)
     for w in case.warnings():
         print(f"iceload: warning: {w}", file=sys.stderr)
-    check_fits(est)
+    check_fits(est, force=True)                   # memory: no run could go on
+    from .model.builder import check_drive_band
+    from .simulation.reference_loads import check_mesh_width, structure_width
+    check_drive_band(case, structure_width(case)[0])
+    for check in (lambda: check_fits(est), lambda: check_mesh_width(case)):
+        try:                                      # what a run refuses unless forced
+            check()
+        except CaseError as exc:
+            print(f"iceload: note: iceload run needs --force: {exc}", file=sys.stderr)
     return 0
 
 
@@ -217,7 +233,7 @@ def _cmd_paper(args) -> int:
                                  args.workers, args.scheduler,
                                  progress=lambda line: print(line, flush=True),
                                  sensitivity=sensitivity,
-                                 study_setting=not args.no_study_setting)
+                                 study_setting=not args.no_study_setting, force=args.force)
     bad = [o for o in outcomes if not o.ok]
     print(f"{len(outcomes) - len(bad)} of {len(outcomes)} runs finished; report: {report}")
     return 0 if not bad else 1
@@ -228,16 +244,20 @@ def _cmd_sweep(args) -> int:
     if args.workers is not None and args.workers < 1:
         raise CaseError(f"--workers = {args.workers}: must be >= 1")
     if args.dry_run:
+        from .simulation.estimate import MAX_WORK
         sweep = load_sweep(args.definition)
         total, ests = cost(sweep.points, 1)
         for pt, e in zip(sweep.points, ests):
+            over = "  over the work limit: needs --force" if e.work > MAX_WORK else ""
             print(f"{pt.name:48s} {e.particles:>9,d} particles {e.steps:>9,d} steps "
-                  f"~{e.wall_s:8.0f} s")
-        print(f"{len(sweep.points)} runs, ~{total:.0f} s on one core "
+                  f"{e.work:9.3g} particle-steps ~{e.wall_s:8.0f} s{over}")
+        work = sum(e.work for e in ests)
+        print(f"{len(sweep.points)} runs, {work:.3g} particle-steps, ~{total:.0f} s on one core "
               f"(~{total / args.workers:.0f} s on {args.workers} workers)")
         return 0
     sweep, table, report = run_sweep(args.definition, args.out, args.workers, args.scheduler,
-                                     progress=lambda line: print(line, flush=True))
+                                     progress=lambda line: print(line, flush=True),
+                                     force=args.force)
     bad = [r for r in table if r["status"] not in ("completed", "reused")]
     for r in bad:
         print(f"iceload: {r['run']}: {r['status']}: {r['message']}", file=sys.stderr)

@@ -19,14 +19,60 @@ environment again before each compilation, so this holds even if numba was impor
 A value the user set is left alone. Numba's cache does not record this setting: after
 changing it, clear the cache (the ``*.nbi`` / ``*.nbc`` files under ``src/iceload``, or use
 a new NUMBA_CACHE_DIR), or the old code is loaded.
+
+Where the compiled kernels are cached: next to the package's sources (Numba's own choice)
+when that folder is writable; otherwise (a package installed by root, run by another user)
+a per-user folder, ``$XDG_CACHE_HOME/iceload/numba`` (``~/.cache/iceload/numba``), or where
+the home is not writable either, ``iceload-numba-<uid>`` in the temporary folder. Before,
+such a user got Numba's "cannot cache function" traceback. A ``NUMBA_CACHE_DIR`` the user
+(or the test suite) set is left alone.
 """
 from __future__ import annotations
 
 import os
+import sys
+import tempfile
+from pathlib import Path
 
 VECTORIZE_ENV = "NUMBA_LOOP_VECTORIZE"
+CACHE_ENV = "NUMBA_CACHE_DIR"
+
+
+def _writable(folder: Path) -> bool:
+    """Whether files can be made in ``folder`` (or, where it does not exist yet, in the
+    nearest folder above it that does)."""
+    p = folder
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    return p.is_dir() and os.access(p, os.W_OK | os.X_OK)
+
+
+def cache_folder(package: Path | None = None, environ=os.environ) -> str | None:
+    """The folder for Numba's cache where it must be set, else None (the user's
+    NUMBA_CACHE_DIR, or the package's own writable folder)."""
+    if environ.get(CACHE_ENV):
+        return None
+    package = package or Path(__file__).resolve().parent
+    if _writable(package / "__pycache__") and _writable(package):
+        return None
+    base = Path(environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    user = base / "iceload" / "numba"
+    if _writable(user):
+        return str(user)
+    uid = os.getuid() if hasattr(os, "getuid") else os.getpid()
+    return str(Path(tempfile.gettempdir()) / f"iceload-numba-{uid}")
 
 
 def configure() -> None:
-    """Scalar pair loops: NUMBA_LOOP_VECTORIZE = 0 unless it is already set."""
+    """Scalar pair loops: NUMBA_LOOP_VECTORIZE = 0 unless it is already set; Numba's cache
+    in a writable folder (cache_folder)."""
     os.environ.setdefault(VECTORIZE_ENV, "0")
+    try:
+        folder = cache_folder()
+    except (OSError, RuntimeError):          # no home folder at all: Numba's own choice
+        folder = None
+    if folder is not None:
+        os.environ[CACHE_ENV] = folder
+        if "numba" in sys.modules:            # imported first: let it read the setting now
+            from numba.core import config
+            config.reload_config()

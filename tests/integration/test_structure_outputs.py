@@ -79,10 +79,14 @@ def test_beam_column_run(tmp_path, method):
 
 
 def test_summary_names_both_iso_editions(ring_run):
-    """The ring's column (D = 2 m) in 0.5 m ice: ISO 19906:2019 under iso19906_crushing, the
-    2010 edition beside it (hand values in tests/unit/test_references.py)."""
+    """The ring in 0.5 m ice meets it with its knife edge, 3 m wide at the waterline: the
+    references are for that width (structure_width), ISO 19906:2019 under iso19906_crushing,
+    the 2010 edition beside it. By hand, h = 0.5 m, w = 3 m: n = -0.4, 0.5^-0.4 6^-0.16 =
+    1.31951 * 0.75062 = 0.99045, f_AR = exp(-2) sqrt(1 + 2.5/3) = 0.18324, w h = 1.5 m^2,
+    C_R = 2.4 MPa: 4.2259 MN (2019), 3.5662 MN (2010)."""
     out, _ = ring_run
     s = json.loads((out / "summary.json").read_text())
     assert s["iso19906_edition"] == "2019"
-    assert s["iso19906_crushing"]["C_R=2.4MPa"] / 1e6 == pytest.approx(3.4858, abs=2e-4)
-    assert s["iso19906_crushing_2010"]["C_R=2.4MPa"] / 1e6 == pytest.approx(2.5368, abs=2e-4)
+    assert s["structure_width"] == pytest.approx(3.0, rel=2e-3) and s["structure_width_level"] == 0.0
+    assert s["iso19906_crushing"]["C_R=2.4MPa"] / 1e6 == pytest.approx(4.2259, abs=2e-4)
+    assert s["iso19906_crushing_2010"]["C_R=2.4MPa"] / 1e6 == pytest.approx(3.5662, abs=2e-4)

@@ -15,13 +15,16 @@ base = "demo"
 mode = "zip"
 [sweep.set]
 "ice.length" = 1.0
-"ice.width" = 1.0
+"ice.width" = 3.0
+"ice.material.tangent_modulus" = 0.0
 "time.end" = 0.004
 "time.ramp" = 0.0
 "time.snapshot_interval" = 0.0
 [sweep.vary]
 "ice.thickness" = [0.5, 0.75, 0.5]
-"ice.drift_velocity" = [[1.5, 0.0, 0.0], [1.0, 0.0, 0.0], [2500.0, 0.0, 0.0]]
+"ice.drift_velocity" = [[1.5, 0.0, 0.0], [1.0, 0.0, 0.0], [1.5, 0.0, 0.0]]
+# the third point blows up: ice of E = 1 kPa has a P-wave speed of 1.28 m/s, below its drift
+"ice.material.youngs_modulus" = [5e9, 5e9, 1e3]
 """
 
 

@@ -47,7 +47,8 @@ def test_a_registered_formulation_validates_runs_and_is_verified(toy, tmp_path):
         assert c.computed < 1e-9
     # and it runs through the public API like a built-in one
     case = iceload.load_case("demo", {"method.name": toy.name, "ice.length": 1.0,
-                                      "ice.width": 1.0, "time.max_steps": 30,
+                                      "ice.width": 1.0, "structure.diameter": 0.5,
+                                      "time.max_steps": 30,
                                       "time.snapshot_interval": 0.0})
     res = iceload.run(case, tmp_path / "toy")
     s = res.summary

@@ -76,6 +76,8 @@ def _read_source(name_or_path: str | Path) -> dict[str, Any]:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{origin}: not valid TOML ({exc})") from None
+    except RecursionError:            # arrays or tables nested thousands deep
+        raise CaseError(f"{origin}: not valid TOML (nested too deep for a case file)") from None
     base = path.parent.resolve() if path.is_file() else None
     return _resolve_paths(data, base)
 
@@ -91,6 +93,8 @@ def parse_override(text: str) -> tuple[str, Any]:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw
+    except RecursionError:
+        raise CaseError(f"--set {key}: the value is nested too deep") from None
     return key, value
 
 

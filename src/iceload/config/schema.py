@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from enum import Enum
 
+from typing import Annotated
+
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .methods import METHOD_NAMES, METHODS, method_spec, registered
@@ -59,6 +61,28 @@ class StructureModel(str, Enum):
 
 SAFE_NAME = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"
 
+# The ranges of the physical inputs (docs/contract.md, "Ranges"): finite, and wide enough for
+# every material and structure the tool is meant for (ice, water, steel, the soft beams of
+# the verification cases), so that no value can reach compiled code as a length, time or
+# speed that its arithmetic cannot hold (gravity 1e100 segfaulted the neighbour search; a
+# drift of 1e300 m/s divided by zero in the step estimate). The work a case asks for is
+# bounded separately, in particle-steps (simulation/estimate.py, --force).
+MAX_TIME = 1.0e5          # s of simulated time (a day is 8.6e4 s)
+CFL_MIN = 1.0e-3          # below it the run is all steps and no time
+MIN_DENSITY, MAX_DENSITY = 10.0, 3.0e4          # kg/m^3: foam to tungsten
+MIN_MODULUS, MAX_MODULUS = 1.0e3, 2.0e12        # Pa: soft rubber to diamond
+MAX_STRESS = 1.0e30       # Pa: failure and yield stresses; 1e12 and above mean "off"
+MAX_LENGTH = 1.0e4        # m: ice sheet length, width, gap
+MAX_THICKNESS = 100.0     # m: ice thickness and spacing (an iceberg's draft)
+MIN_SPACING = 1.0e-4      # m
+MAX_SPEED = 100.0         # m/s: each component of the drift (0 allowed: a still sheet)
+MAX_GRAVITY = 100.0       # m/s^2 (10 g)
+MAX_DIAMETER = 1.0e3      # m: the structure's and add-ons' sizes
+MAX_HEIGHT = 1.0e4        # m: heights, offsets
+MAX_FRICTION = 5.0        # Coulomb coefficient (ice on steel: 0.01-0.3)
+Speed = Annotated[float, Field(ge=-MAX_SPEED, le=MAX_SPEED)]
+Height = Annotated[float, Field(ge=-MAX_HEIGHT, le=MAX_HEIGHT)]
+
 
 class CaseSection(_Section):
     name: str = Field("case", pattern=SAFE_NAME,
@@ -100,8 +124,8 @@ SELF_WEIGHT_WARNING = 0.5
 
 
 class TimeSection(_Section):
-    end: float = Field(1.0, gt=0.0, description="simulated time, s")
-    cfl: float = Field(0.3, gt=0.0, le=CFL_MAX,
+    end: float = Field(1.0, gt=0.0, le=MAX_TIME, description="simulated time, s")
+    cfl: float = Field(0.3, ge=CFL_MIN, le=CFL_MAX,
                        description="dt = cfl * min h/(c+|v|); stable up to 0.8 (SPH) and 0.7 "
                                    "(FEM), tested to 0.5 (docs/faults.md)")
     cfl_by_method: dict[str, float] = Field(
@@ -109,20 +133,20 @@ class TimeSection(_Section):
         description="the step factor per method.name (e.g. {mls = 0.3}), used where "
                     "time.cfl is not given; a method not named gets time.cfl's default "
                     "(docs/time-step.md)")
-    output_interval: float = Field(1.0e-3, gt=0.0, description="s between rows of loads.csv")
-    snapshot_interval: float = Field(0.05, ge=0.0, description="s between VTU frames, 0 = none")
-    max_steps: int = Field(0, ge=0, description="stop after this many steps (0 = no limit)")
+    output_interval: float = Field(1.0e-3, gt=0.0, le=MAX_TIME, description="s between rows of loads.csv")
+    snapshot_interval: float = Field(0.05, ge=0.0, le=MAX_TIME, description="s between VTU frames, 0 = none")
+    max_steps: int = Field(0, ge=0, le=2 ** 62, description="stop after this many steps (0 = no limit)")
     checkpoint_interval: float = Field(
-        0.1, ge=0.0, description="s of simulated time between checkpoints (checkpoint.h5, for "
+        0.1, ge=0.0, le=MAX_TIME, description="s of simulated time between checkpoints (checkpoint.h5, for "
                                  "iceload run --resume); 0 = none")
-    ramp: float = Field(0.1, ge=0.0,
+    ramp: float = Field(0.1, ge=0.0, le=MAX_TIME,
                         description="s over which the drive rises from rest to the drift velocity "
                                     "(half-cosine); 0 = the whole sheet starts at the drift "
                                     "velocity (the study's initial condition)")
-    startup: float = Field(0.1, ge=0.0,
+    startup: float = Field(0.1, ge=0.0, le=MAX_TIME,
                            description="s after the first contact that the crushing peak leaves "
                                        "out (the first-contact window; the ramp is left out too)")
-    load_filter: float = Field(0.02, gt=0.0,
+    load_filter: float = Field(0.02, gt=0.0, le=MAX_TIME,
                                description="s, width of the moving average applied to the "
                                            "per-step support reaction for the peak figures "
                                            "(independent of output_interval)")
@@ -243,8 +267,8 @@ class MethodSection(_Section):
                     "the quartic kernel (support h) uses twice that h so the support is the same")
     failed_particles: FailedParticles = FailedParticles.CRUSHED
     failed_contact: bool = True
-    viscosity_alpha: float = Field(0.06, ge=0.0, description="Monaghan linear coefficient (LS-DYNA Q2)")
-    viscosity_beta: float = Field(1.5, ge=0.0, description="Monaghan quadratic coefficient (LS-DYNA Q1)")
+    viscosity_alpha: float = Field(0.06, ge=0.0, le=10.0, description="Monaghan linear coefficient (LS-DYNA Q2)")
+    viscosity_beta: float = Field(1.5, ge=0.0, le=10.0, description="Monaghan quadratic coefficient (LS-DYNA Q1)")
     artificial_stress: float = Field(0.0, ge=0.0, le=1.0, description="Gray et al. epsilon (0 = off)")
     artificial_stress_exponent: int = Field(
         4, ge=1, le=31, description="Gray et al. n of (W/W(dp))^n; an integer, applied by "
@@ -258,11 +282,11 @@ class MethodSection(_Section):
 
 
 class MaterialSection(_Section):
-    density: float = Field(900.0, gt=0.0)
-    youngs_modulus: float = Field(5.0e9, gt=0.0)
+    density: float = Field(900.0, ge=MIN_DENSITY, le=MAX_DENSITY, description="kg/m^3")
+    youngs_modulus: float = Field(5.0e9, ge=MIN_MODULUS, le=MAX_MODULUS, description="Pa")
     poisson_ratio: float = Field(0.33, gt=0.0, lt=0.5)
-    yield_stress: float = Field(2.5e6, gt=0.0, description="use a huge value for elastic ice")
-    tangent_modulus: float = Field(5.0e8, ge=0.0)
+    yield_stress: float = Field(2.5e6, gt=0.0, le=MAX_STRESS, description="use a huge value for elastic ice")
+    tangent_modulus: float = Field(5.0e8, ge=0.0, le=MAX_MODULUS, description="Pa")
 
     @model_validator(mode="after")
     def _tangent(self) -> "MaterialSection":
@@ -274,10 +298,10 @@ class MaterialSection(_Section):
 
 
 class FailureSection(_Section):
-    max_principal_stress: float = Field(4.0e6, gt=0.0,
+    max_principal_stress: float = Field(4.0e6, gt=0.0, le=MAX_STRESS,
                                         description="Pa, tension positive; a huge value (1e12) "
                                                     "= off")
-    max_shear_stress: float = Field(4.0e6 / math.sqrt(3.0), gt=0.0,
+    max_shear_stress: float = Field(4.0e6 / math.sqrt(3.0), gt=0.0, le=MAX_STRESS,
                                     description="Pa; fails at von Mises = sqrt(3) * this; a huge "
                                                 "value (1e12) = off")
 
@@ -287,7 +311,7 @@ class CrushedSection(_Section):
     docs/crushing.md: no tension, q <= q_r + M p with M = sqrt(3) sin(phi), softening from
     intact to crushed over a crack band of one spacing."""
     residual_strength: float = Field(
-        1.52e6, ge=0.0,
+        1.52e6, ge=0.0, le=1.0e9,
         description="Pa, q_r: von Mises strength of crushed ice at zero pressure (the one "
                     "calibrated parameter: the smooth rigid 2 m column in 0.5 m ice at 0.125 m "
                     "against ISO 19906:2019, C_R = 2.4 MPa; docs/calibration)")
@@ -296,7 +320,7 @@ class CrushedSection(_Section):
         description="deg, internal friction of crushed ice (Coulombic faults in ice: "
                     "mu_i = 0.5-0.9, 27-42 deg; Schulson 2001)")
     fracture_energy: float = Field(
-        1.8, ge=0.0,
+        1.8, ge=0.0, le=1.0e6,
         description="J/m^2, G_f dissipated per unit area of the crack band as the strength "
                     "falls from intact to crushed (K_IC = 0.1 MPa m^0.5: G = K^2 (1 - nu^2) / E)")
     max_strength: float = Field(
@@ -307,14 +331,16 @@ class CrushedSection(_Section):
 
 
 class IceSection(_Section):
-    length: float = Field(13.0, gt=0.0, description="m along the drift (x)")
-    width: float = Field(13.0, gt=0.0, description="m (y)")
-    thickness: float = Field(0.5, gt=0.0, description="m")
-    spacing: float = Field(0.125, gt=0.0, description="m, particle spacing")
-    drift_velocity: tuple[float, float, float] = (1.5, 0.0, 0.0)
-    gap: float = Field(0.0, ge=0.0, description="m between the ice edge and the structure's front "
+    length: float = Field(13.0, gt=0.0, le=MAX_LENGTH, description="m along the drift (x)")
+    width: float = Field(13.0, gt=0.0, le=MAX_LENGTH, description="m (y)")
+    thickness: float = Field(0.5, gt=0.0, le=MAX_THICKNESS, description="m")
+    spacing: float = Field(0.125, ge=MIN_SPACING, le=MAX_THICKNESS, description="m, particle spacing")
+    drift_velocity: tuple[Speed, Speed, Speed] = Field(
+        (1.5, 0.0, 0.0), description="m/s, each component within +-MAX_SPEED (0 allowed: a "
+                                     "still sheet)")
+    gap: float = Field(0.0, ge=0.0, le=MAX_LENGTH, description="m between the ice edge and the structure's front "
                                                 "(0: touching at rest, with time.ramp)")
-    boundary_layers: int = Field(2, ge=0, description="particle layers with the prescribed drift "
+    boundary_layers: int = Field(2, ge=0, le=1000, description="particle layers with the prescribed drift "
                                                       "velocity along the back and side edges")
     material: MaterialSection = MaterialSection()
     failure: FailureSection = FailureSection()
@@ -334,59 +360,59 @@ class IceSection(_Section):
 
 
 class EnvironmentSection(_Section):
-    gravity: float = Field(9.81, ge=0.0, description="m/s^2, acts in -z")
+    gravity: float = Field(9.81, ge=0.0, le=MAX_GRAVITY, description="m/s^2, acts in -z")
     water: bool = False
-    water_density: float = Field(1025.0, gt=0.0)
+    water_density: float = Field(1025.0, ge=500.0, le=2000.0, description="kg/m^3")
 
 
 class BeamSection(_Section):
     """Elastic steel column (structure.model = "beam"): Timoshenko beam elements, fixed base."""
-    outer_diameter: float = Field(0.0, ge=0.0, description="m; 0 = structure.diameter")
-    wall_thickness: float = Field(0.05, gt=0.0, description="m, tubular section")
-    youngs_modulus: float = Field(2.06e11, gt=0.0)
+    outer_diameter: float = Field(0.0, ge=0.0, le=MAX_DIAMETER, description="m; 0 = structure.diameter")
+    wall_thickness: float = Field(0.05, gt=0.0, le=MAX_DIAMETER, description="m, tubular section")
+    youngs_modulus: float = Field(2.06e11, ge=MIN_MODULUS, le=MAX_MODULUS, description="Pa")
     poisson_ratio: float = Field(0.3, gt=0.0, lt=0.5)
-    density: float = Field(7850.0, gt=0.0)
+    density: float = Field(7850.0, ge=MIN_DENSITY, le=MAX_DENSITY, description="kg/m^3")
     elements: int = Field(40, ge=2, le=2000, description="beam elements from base to top")
     damping_ratio: float = Field(0.0, ge=0.0, lt=1.0,
                                  description="stiffness-proportional damping at the first mode")
-    added_mass: float = Field(0.0, ge=0.0, description="kg/m of column, e.g. internal water")
+    added_mass: float = Field(0.0, ge=0.0, le=1.0e7, description="kg/m of column, e.g. internal water")
 
 
 class PyramidsSection(_Section):
     """Pyramidal ice-breaking add-ons around the column at the waterline (docs/physics.md section 1)."""
     count: int = Field(8, ge=1, le=64)
-    base_height: float = Field(1.5, gt=0.0, description="m, on the column surface")
-    base_width: float = Field(0.75, gt=0.0, description="m, on the column surface")
-    protrusion: float = Field(0.5, gt=0.0, description="m, apex beyond the column surface")
-    apex_z: float = Field(0.0, description="m, height of the apex (waterline = 0)")
-    phase: float = Field(180.0, description="deg, azimuth of the first pyramid from +x; 180 = "
+    base_height: float = Field(1.5, gt=0.0, le=MAX_DIAMETER, description="m, on the column surface")
+    base_width: float = Field(0.75, gt=0.0, le=MAX_DIAMETER, description="m, on the column surface")
+    protrusion: float = Field(0.5, gt=0.0, le=MAX_DIAMETER, description="m, apex beyond the column surface")
+    apex_z: float = Field(0.0, ge=-MAX_HEIGHT, le=MAX_HEIGHT, description="m, height of the apex (waterline = 0)")
+    phase: float = Field(180.0, ge=-360.0, le=360.0, description="deg, azimuth of the first pyramid from +x; 180 = "
                                             "facing the drift")
 
 
 class RingSection(_Section):
     """Ring (knife-edge collar) add-on: two conical faces meeting at the outer edge."""
-    outer_diameter: float = Field(3.0, gt=0.0, description="m, at the knife edge")
+    outer_diameter: float = Field(3.0, gt=0.0, le=MAX_DIAMETER, description="m, at the knife edge")
     upper_angle: float = Field(45.0, gt=0.0, lt=90.0, description="deg from horizontal")
     lower_angle: float = Field(45.0, gt=0.0, lt=90.0, description="deg from horizontal")
-    edge_z: float = Field(0.0, description="m, height of the knife edge")
+    edge_z: float = Field(0.0, ge=-MAX_HEIGHT, le=MAX_HEIGHT, description="m, height of the knife edge")
 
 
 class MeshSection(_Section):
     """A user structure from a triangle mesh file (STL/OBJ/PLY), watertight, outward normals."""
     file: str = ""
-    scale: float = Field(1.0, gt=0.0)
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    rotation_z: float = Field(0.0, description="deg about the z axis, applied before the offset")
+    scale: float = Field(1.0, ge=1.0e-6, le=1.0e6, description="the mesh file's unit in m (1e-3 for mm)")
+    offset: tuple[Height, Height, Height] = Field((0.0, 0.0, 0.0), description="m")
+    rotation_z: float = Field(0.0, ge=-360.0, le=360.0, description="deg about the z axis, applied before the offset")
 
 
 class StructureSection(_Section):
     shape: StructureShape = StructureShape.CYLINDER
-    diameter: float = Field(2.0, gt=0.0, description="m")
-    base_z: float = Field(-10.0, description="m, fixed base; moments are taken about (0,0,base_z)")
-    top_z: float = Field(10.0, description="m, top of the column")
+    diameter: float = Field(2.0, gt=0.0, le=MAX_DIAMETER, description="m")
+    base_z: float = Field(-10.0, ge=-MAX_HEIGHT, le=MAX_HEIGHT, description="m, fixed base; moments are taken about (0,0,base_z)")
+    top_z: float = Field(10.0, ge=-MAX_HEIGHT, le=MAX_HEIGHT, description="m, top of the column")
     model: StructureModel = StructureModel.RIGID
-    friction: float = Field(0.01, ge=0.0, description="Coulomb coefficient ice-structure")
-    static_friction: float = Field(-1.0, description="Coulomb static coefficient; < 0 = friction")
+    friction: float = Field(0.01, ge=0.0, le=MAX_FRICTION, description="Coulomb coefficient ice-structure")
+    static_friction: float = Field(-1.0, ge=-1.0, le=MAX_FRICTION, description="Coulomb static coefficient; < 0 = friction")
     beam: BeamSection = BeamSection()
     pyramids: PyramidsSection = PyramidsSection()
     ring: RingSection = RingSection()
@@ -557,3 +583,39 @@ class CaseConfig(_Section):
         """h of the chosen kernel (m): cubic h = f*dx (support 2h), quartic h = 2 f dx (support h)."""
         h = self.method.smoothing_factor * self.ice.spacing
         return 2.0 * h if self.method.kernel is KernelName.QUARTIC else h
+
+
+def _bounds(metadata) -> tuple[float | None, float | None, bool, bool]:
+    lo = hi = None
+    lo_open = hi_open = False
+    for m in metadata:
+        for name, strict in (("ge", False), ("gt", True)):
+            if getattr(m, name, None) is not None:
+                lo, lo_open = getattr(m, name), strict
+        for name, strict in (("le", False), ("lt", True)):
+            if getattr(m, name, None) is not None:
+                hi, hi_open = getattr(m, name), strict
+    return lo, hi, lo_open, hi_open
+
+
+def ranges(section: type[BaseModel] = None, prefix: str = "") -> list[tuple]:
+    """Every number of the case with its range: (key, low, high, low open, high open); a
+    tuple's components share one range (key ``ice.drift_velocity[]``). The contract's table
+    of ranges (docs/contract.md) is this list."""
+    import typing
+    section = section or CaseConfig
+    out = []
+    for name, field in section.model_fields.items():
+        key = prefix + name
+        ann = field.annotation
+        if isinstance(ann, type) and issubclass(ann, BaseModel):
+            out += ranges(ann, key + ".")
+        elif ann in (float, int):
+            out.append((key, *_bounds(field.metadata)))
+        elif typing.get_origin(ann) is tuple:
+            item = typing.get_args(ann)[0]
+            meta = getattr(item, "__metadata__", ())
+            if typing.get_origin(item) is Annotated or meta:
+                meta = [m for a in meta for m in (a.metadata if hasattr(a, "metadata") else [a])]
+            out.append((key + "[]", *_bounds(meta)))
+    return out

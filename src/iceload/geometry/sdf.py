@@ -18,7 +18,7 @@ from numba import njit
 
 from ..errors import CaseError
 from ..records import DistanceOut, Grid, Triangles
-from ..system import physical_memory
+from ..system import available_memory
 
 # distance, gradient, face and the per-component temporaries: bytes per grid node
 GRID_BYTES_PER_NODE = 8 + 24 + 4 + 8 + 4
@@ -221,12 +221,12 @@ def build_sdf(components, lo, hi, spacing, band, face_only=False) -> SDFGrid:
     hi = np.asarray(hi, dtype=np.float64)
     dims = np.maximum(2, np.ceil((hi - lo) / spacing) + 1)
     nodes = float(np.prod(dims))
-    total = physical_memory()
+    total = available_memory()
     if total is not None and nodes * GRID_BYTES_PER_NODE > total:
         raise CaseError(f"contact.sdf_resolution: the structure's distance grid at "
                         f"{spacing:.3g} m would have {nodes:.3g} nodes "
-                        f"({nodes * GRID_BYTES_PER_NODE / 1e9:.3g} GB), more than this "
-                        f"machine's {total / 1e9:.3g} GB: use a coarser contact.sdf_resolution")
+                        f"({nodes * GRID_BYTES_PER_NODE / 1e9:.3g} GB), more than the "
+                        f"{total / 1e9:.3g} GB this machine has available: use a coarser contact.sdf_resolution")
     shape = tuple(int(v) for v in dims)
     if face_only:
         dist = np.zeros((0, 0, 0))

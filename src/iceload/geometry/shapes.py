@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import trimesh
@@ -72,7 +73,34 @@ def ring(radius, outer_diameter, upper_angle_deg, lower_angle_deg, edge_z):
     return m
 
 
+def check_stl(path) -> None:
+    """CaseError unless the file is a binary STL (84 header bytes and 50 per triangle, the
+    count the header gives) or ASCII STL ("solid" ... "facet" ... in ASCII). Random bytes
+    otherwise reached trimesh's text decoding, whose error named a missing optional package
+    (charset_normalizer) instead of the file."""
+    p = Path(path)
+    size = p.stat().st_size
+    with open(p, "rb") as f:
+        head = f.read(84)
+        if size >= 84 and 84 + 50 * int.from_bytes(head[80:84], "little") == size:
+            return
+        f.seek(0)
+        text = f.read(min(size, 4096))
+    try:
+        start = text.decode("ascii").lstrip().lower()
+    except UnicodeDecodeError:
+        start = ""
+    if start.startswith("solid") and ("facet" in start or size <= len(text)):
+        return
+    count = int.from_bytes(head[80:84], "little") if size >= 84 else 0
+    raise CaseError(f"structure.mesh.file = {str(path)!r}: not an STL file: not ASCII STL, and "
+                    f"as binary STL its header gives {count:,} triangles, which take "
+                    f"{84 + 50 * count:,} bytes, against the file's {size:,}")
+
+
 def load_mesh(cfg) -> trimesh.Trimesh:
+    if Path(cfg.file).suffix.lower() == ".stl" and Path(cfg.file).is_file():
+        check_stl(cfg.file)
     try:
         m = trimesh.load(cfg.file, force="mesh")
     except Exception as exc:  # trimesh raises many types for unreadable files
@@ -135,6 +163,36 @@ def front_x(geom: StructureGeometry, z_lo: float, z_hi: float, half_width: float
         raise CaseError(f"the structure does not reach the ice: no part of it lies between "
                         f"z = {z_lo:g} and {z_hi:g} m within |y| <= {half_width:g} m")
     return float(min(xs))
+
+
+def loaded_width(geom: StructureGeometry, z_lo: float, z_hi: float,
+                 drift=(1.0, 0.0)) -> tuple[float, float]:
+    """The structure's width as the ice meets it, the one definition every reference load
+    uses: the largest extent across the drift (horizontal, perpendicular to ``drift``; along
+    y for a still sheet) of the structure's sections at LEVELS heights through the ice's
+    thickness [z_lo, z_hi], and the height where it is largest. A vertical column gives its
+    diameter; a cone or the ring its section at the level of the ice (the ring's knife edge
+    when it lies in the ice), the pyramids the column with their protrusion. (0, z_lo) where
+    no part of the structure lies at the ice's heights."""
+    d = np.asarray(drift, dtype=np.float64)[:2]
+    n = np.hypot(*d)
+    across = np.array([0.0, 1.0]) if n == 0.0 else np.array([-d[1], d[0]]) / n
+    best, level = 0.0, float(z_lo)
+    for z in np.linspace(z_lo, z_hi, LEVELS):
+        pts = [waterline_segments(m, z).reshape(-1, 3)[:, :2] for m in geom.components]
+        pts = np.concatenate(pts) if pts else np.zeros((0, 2))
+        if not len(pts):
+            continue
+        proj = pts @ across
+        w = float(proj.max() - proj.min())
+        if geom.analytic_cylinder:           # the exact column, not its polygon
+            w = 2.0 * geom.radius
+        if w > best * (1.0 + 1e-9):
+            best, level = w, float(z)
+    return best, level
+
+
+LEVELS = 9
 
 
 def waterline_segments(mesh: trimesh.Trimesh, z: float) -> np.ndarray:

@@ -231,6 +231,35 @@ def check_mesh_size(geometry, case: CaseConfig) -> None:
                         "scale")
 
 
+def check_drive_band(case: CaseConfig, width: float) -> None:
+    """The free part of the sheet (outside the ``ice.boundary_layers`` driven along its back
+    and side edges) must be what the structure meets: wider than the structure, and long
+    enough that the structure does not reach the back band within the run. Otherwise the
+    drive pushes its prescribed motion straight into the structure (100 layers on a small
+    sheet gave 114 MN against 1.6 MN, "completed")."""
+    ice = case.ice
+    layers, dx = ice.boundary_layers, ice.spacing
+    if layers == 0:
+        return
+    travel = abs(ice.drift_velocity[0]) * max(case.time.end - 0.5 * case.time.ramp, 0.0)
+    nx = max(1, round(ice.length / dx))
+    free_x = (nx - layers) * dx
+    if free_x <= 0.0 or travel - ice.gap >= free_x:
+        raise CaseError(f"ice.boundary_layers = {layers}: {max(free_x, 0.0):.3g} m of the "
+                        f"sheet's {ice.length:g} m length lie ahead of the driven back band, "
+                        f"and the ice travels {travel:.3g} m into the structure in "
+                        f"{case.time.end:g} s: the structure would reach the drive; a longer "
+                        "ice.length, fewer layers or a shorter time.end")
+    if case.case.dimension == 3:
+        ny = max(1, round(ice.width / dx))
+        free_y = (ny - 2 * layers) * dx
+        if free_y < width and travel > ice.gap:     # the ice reaches the structure
+            raise CaseError(f"ice.boundary_layers = {layers}: the sheet's free width between "
+                            f"its driven side bands is {max(free_y, 0.0):.3g} m, not wider than "
+                            f"the structure ({width:.3g} m): the bands would drive into it; a "
+                            "wider ice.width or fewer layers")
+
+
 def clear_of_structure(structure, position, distance):
     """Mask of the particles farther than ``distance`` from the structure's surface."""
     from ..contact.loops import signed_distances

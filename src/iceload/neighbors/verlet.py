@@ -79,6 +79,9 @@ def max_displacement(x, x_ref):
     return math.sqrt(d2max)
 
 
+MAX_SPAN = 1.0e9     # search radii along one axis: beyond it the cell arithmetic is not exact
+
+
 def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
     """All pairs (i, j != i) with |x_i - x_j| < radius, as CSR (offsets, indices)."""
     x = np.ascontiguousarray(x, dtype=np.float64)
@@ -87,6 +90,15 @@ def build_csr(x: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
         bad = int((~np.isfinite(x).all(axis=1)).sum())
         raise SimulationBlowup(f"non-finite positions of {bad} particles reached the neighbour "
                                "search")
+    if n:
+        # finite but astronomically far apart (a blow-up within one step: gravity 1e100 put
+        # particles 1e90 m away and the cell arithmetic overflowed into a segfault): a span
+        # of more than MAX_SPAN search radii along an axis is no ice sheet
+        span = float((x.max(axis=0) - x.min(axis=0)).max())
+        if span > MAX_SPAN * radius:
+            raise SimulationBlowup(f"particles spread over {span:.3g} m (more than {MAX_SPAN:.0e} "
+                                   f"neighbour radii of {radius:.3g} m) reached the neighbour "
+                                   "search")
     if n >= 2 ** 31:
         raise ValueError(f"{n} particles: the neighbor list holds int32 indices (< 2^31)")
     origin, dims, cell_size, cell_start, cell_particles = build_cell_list(x, radius)

@@ -8,6 +8,11 @@ Numba and the structure's distance grid; the wall time from the particle-steps p
 thread measured on the 2-core development machine (crushing under way, paper-smooth at
 0.25 m). Those rates differ by machine and load: the wall figure is an order of magnitude,
 the memory figure a bound that a case must fit in.
+
+Before a run (``check_fits``): the memory must fit in what the machine has available now; the
+frames and checkpoints in the free space of the output folder's disk; and the work, in
+particle-steps (particles x steps, a measure that does not depend on the host), must stay
+below MAX_WORK, or be asked for (``--force``; ``force=True`` through the API).
 """
 from __future__ import annotations
 
@@ -19,7 +24,7 @@ from ..config.schema import CaseConfig
 from ..constitutive.elastic import p_wave_speed
 from ..sph.kernels import kernel_code, support_factor
 from ..sph.symmetry import mirror_band
-from ..system import physical_memory
+from ..system import available_memory, free_disk
 
 BYTES_PER_PARTICLE = 2048
 FIXED_BYTES = 400e6
@@ -28,6 +33,11 @@ THREAD_EFFICIENCY = 0.85
 # checkpoint.h5 (one file, replaced at each checkpoint): state, neighbour and support lists;
 # measured 1.2-1.4 kB a particle on the smooth column (symmetric, 0.25 and 0.125 m)
 CHECKPOINT_BYTES_PER_PARTICLE = 1400
+# particle-steps above which a run must be asked for (--force): ten times the largest study
+# run made so far (the calibration point at 0.125 m, 2.1e9), about two days on one core of
+# the development machine; a case file with a typo (a spacing of 0.001, an end of 1e5 s)
+# asks for far more
+MAX_WORK = 1.0e11
 
 
 @dataclass(frozen=True)
@@ -39,6 +49,11 @@ class Estimate:
     wall_s: float
     threads: int
     checkpoint_bytes: float = 0.0
+
+    @property
+    def work(self) -> float:
+        """particle-steps: particles x steps"""
+        return float(self.particles) * float(self.steps)
 
     def line(self) -> str:
         return (f"{_count(self.particles)} particles, ~{_count(self.steps)} steps, memory ~"
@@ -86,8 +101,9 @@ def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
     # the mirror particles run the passes too (and have their arrays)
     rows = max(1, round(case.ice.width / case.ice.spacing) // 2)
     work = n * (1.0 + mirror_rows(case) / rows)
+    # a frame at most every step (an interval below the step writes one each step)
     frames = 0 if case.time.snapshot_interval <= 0 else \
-        int(case.time.end / case.time.snapshot_interval) + 1
+        int(min(case.time.end / case.time.snapshot_interval, steps)) + 1
     rate = method_spec(case.method.name).rate_per_thread * (1 + THREAD_EFFICIENCY * (threads - 1))
     return Estimate(n, steps, FIXED_BYTES + BYTES_PER_PARTICLE * work,
                     FRAME_BYTES_PER_PARTICLE * n * frames, work * steps / rate, threads,
@@ -95,14 +111,32 @@ def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
                     else 0.0)
 
 
-def check_fits(est: Estimate) -> None:
-    """A case that needs more memory than the machine has is a user error (exit 2)."""
+def check_fits(est: Estimate, out_dir=None, force: bool = False) -> None:
+    """Refuse (CaseError, exit 2) a case that needs more memory than the machine has
+    available; unless ``force``, one whose frames and checkpoints do not fit on the output
+    folder's disk or whose work exceeds MAX_WORK particle-steps."""
     from ..errors import CaseError
-    total = physical_memory()
-    if total is not None and est.memory_bytes > total:
+    avail = available_memory()
+    if avail is not None and est.memory_bytes > avail:
         raise CaseError(f"the case needs ~{_size(est.memory_bytes)} of memory for "
-                        f"{_count(est.particles)} particles, this machine has {_size(total)}: "
-                        "use a coarser ice.spacing or a smaller ice field")
+                        f"{_count(est.particles)} particles, this machine has "
+                        f"{_size(avail)} available: use a coarser ice.spacing or a smaller ice "
+                        "field")
+    if force:
+        return
+    disk = est.disk_bytes + 2.0 * est.checkpoint_bytes     # frames, checkpoint and its .tmp
+    free = free_disk(out_dir) if out_dir is not None else None
+    if free is not None and disk > free:
+        raise CaseError(f"the run writes ~{_size(disk)} (frames ~{_size(est.disk_bytes)}, "
+                        f"checkpoints ~{_size(2.0 * est.checkpoint_bytes)}) and the disk of "
+                        f"{out_dir} has {_size(free)} free: a larger time.snapshot_interval "
+                        "(0 = no frames), another --out, or --force")
+    if est.work > MAX_WORK:
+        raise CaseError(f"the case asks for ~{est.work:.3g} particle-steps "
+                        f"({_count(est.particles)} particles x {_count(est.steps)} steps), "
+                        f"above the limit of {MAX_WORK:.0e} (wall ~{_duration(est.wall_s)}): "
+                        "a coarser ice.spacing or a shorter time.end, or --force (force=True) "
+                        "if it is meant")
 
 
 def _count(n: int) -> str:

@@ -29,7 +29,8 @@ from ..sph.formulations import make_formulation
 from ..sph.solver import sph_solver
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
-from .reference_loads import crushing_references, crushing_summary, sloping_references
+from .reference_loads import (crushing_references, crushing_summary, sloping_references,
+                              structure_width)
 from .run_folder import (acquire_output, clear_previous_run, previous_run, refuse_overwrite, seal,
                          write_json)
 from .threads import ThreadGovernor
@@ -117,21 +118,36 @@ class _Signals:
         self.received = signum
 
 
+def preflight(case: CaseConfig, out: Path, threads=None, force: bool = False) -> None:
+    """The checks of a case before anything is allocated (CaseError, exit 2): memory; the
+    drive band against the sheet and the structure; unless ``force``, the disk, the work in
+    particle-steps and a mesh's width (estimate.check_fits, reference_loads)."""
+    from ..model.builder import check_drive_band
+    from .estimate import check_fits, estimate
+    from .reference_loads import check_mesh_width
+    check_fits(estimate(case, threads), out, force=force)
+    if not force:
+        check_mesh_width(case)
+    check_drive_band(case, structure_width(case)[0])
+
+
 def run_case(case: CaseConfig, out_dir, progress: bool = False, threads=None,
-             resume=None, overwrite: bool = False) -> RunResult:
+             resume=None, overwrite: bool = False, force: bool = False) -> RunResult:
     """Run ``case`` into ``out_dir``. ``resume``: a checkpoint (checkpoint.read, of this
     case: see ``resume_case``) to continue from instead of starting at t = 0. A folder that
     holds a run (completed, stopped or killed) is refused (CaseError, exit 2) unless
-    ``overwrite``: a run is never cleared without being asked.
+    ``overwrite``: a run is never cleared without being asked. A case whose work exceeds
+    estimate.MAX_WORK particle-steps, or whose frames and checkpoints do not fit on the disk,
+    is refused unless ``force`` (a resumed run was accepted when it started); one that needs
+    more memory than is available always is.
 
     A run stopped by SIGINT or SIGTERM writes its outputs (and a checkpoint) and then raises
     RunInterrupted (a KeyboardInterrupt) carrying the result, so that a loop of runs stops
     too; a blow-up raises SimulationBlowup after the same."""
     import signal
     import threading
-    from .estimate import check_fits, estimate
-    check_fits(estimate(case, threads))          # before anything is allocated (exit 2)
     out = Path(out_dir)
+    preflight(case, out, threads, force=force or resume is not None)
     lock = acquire_output(out)
     signals = _Signals()
     previous = {}
@@ -206,7 +222,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     solver.initialize(state, control, dt_stable)
     account = EnergyAccount(model, state, solver)
 
-    references = crushing_references(case)
+    width = structure_width(case, structure)       # what every reference is computed for
+    references = crushing_references(case, width=width[0])
     pressure = LocalPressure(structure, out)
     loads_w = LoadsWriter(out)
     energy_w = EnergyWriter(out, solver.energy_columns)
@@ -520,7 +537,7 @@ def _summary(case, model, state, solver, energy, wall, dt, figures, status,
         "energy_balance_error": float(np.abs(energy["balance_error"]).max())
         if energy["balance_error"].size else 0.0,
         **_energy_split(energy),
-        **crushing_summary(case),
+        **crushing_summary(case, structure_width(case, solver.structure)),
         "sloping_references": sloping_references(case),
         **solver.structure.summary(),
         "version": __version__,

@@ -283,7 +283,7 @@ def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
         # the study manages its folders (execute says on the console what it replaces)
         result = run_case(case, out, progress=False, threads=threads,
                           resume=None if finished else compatible_checkpoint(case, out),
-                          overwrite=True)
+                          overwrite=True, force=True)     # execute checked the work
         s = result.summary
         return RunOutcome(spec, s.get("status", "completed"), s, s.get("message", ""),
                           time.perf_counter() - t0)
@@ -328,9 +328,27 @@ def _read_summary(out: Path) -> dict:
     return data if isinstance(data, dict) else {}
 
 
+def check_work(specs, out_dir, force: bool = False, threads: int = 1) -> None:
+    """Every run's memory, disk, work and geometry checked before any starts (preflight):
+    CaseError naming the runs over the limit, so that a study is refused whole and at once."""
+    from ..errors import CaseError
+    from ..simulation.runner import preflight
+    bad = []
+    for spec in specs:
+        try:
+            preflight(spec.case(), Path(out_dir), threads, force=force)
+        except CaseError as exc:
+            bad.append(f"{spec.name}: {exc}")
+    if bad:
+        more = f" (and {len(bad) - 3} more)" if len(bad) > 3 else ""
+        raise CaseError(f"{len(bad)} of {len(specs)} runs refused before any started{more}; "
+                        + "; ".join(bad[:3]))
+
+
 def execute(specs, out_dir, workers: int = 2, scheduler: str | None = None,
-            threads: int = 1, progress=print) -> list[RunOutcome]:
-    """Run every spec not already finished in ``out_dir``; returns outcomes in spec order."""
+            threads: int = 1, progress=print, force: bool = False) -> list[RunOutcome]:
+    """Run every spec not already finished in ``out_dir``; returns outcomes in spec order.
+    The runs to make are checked first (check_work: refused whole, unless ``force``)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     outcomes: dict[str, RunOutcome] = {}
@@ -347,6 +365,7 @@ def execute(specs, out_dir, workers: int = 2, scheduler: str | None = None,
             if action:
                 progress(f"{spec.name:28s} {action}")
     if todo:
+        check_work(todo, out, force, threads)
         for o in _dask_map(todo, out, workers, scheduler, threads, progress):
             outcomes[o.spec.name] = o
     return [outcomes[s.name] for s in specs]

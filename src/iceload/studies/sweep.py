@@ -40,6 +40,9 @@ from ..config.schema import SAFE_NAME
 from ..errors import CaseError
 
 MODES = ("grid", "zip")
+# the most points a sweep may have: a grid over it is refused before any point is built (a
+# 1e10-point grid grew to 24 GB and was killed); a study of more is several sweeps
+MAX_POINTS = 10_000
 # the summary figures of the table, in order
 FIGURES = ("peak_horizontal_force", "time_of_peak", "mean_horizontal_force",
            "mean_horizontal_force_stderr", "steady_independent_samples", "peak_first_contact",
@@ -93,6 +96,13 @@ class Sweep:
 
 
 def _values(key, spec) -> list:
+    try:
+        return _range_values(key, spec)
+    except (TypeError, ValueError, OverflowError) as exc:
+        raise CaseError(f"sweep.vary.{key} = {spec!r}: {exc}") from None
+
+
+def _range_values(key, spec) -> list:
     if isinstance(spec, list):
         if not spec:
             raise CaseError(f"sweep.vary.{key}: an empty list")
@@ -103,15 +113,31 @@ def _values(key, spec) -> list:
             n = int(spec["num"])
             if n < 1:
                 raise CaseError(f"sweep.vary.{key}: num = {n} must be >= 1")
+            _check_count(f"sweep.vary.{key}: num = {n}", n)
             return [a] if n == 1 else [a + (b - a) * i / (n - 1) for i in range(n)]
         if "step" in spec and "num" not in spec:
             s = float(spec["step"])
             if not s > 0.0 or b < a:
                 raise CaseError(f"sweep.vary.{key}: step must be > 0 and stop >= start")
+            n = (b - a) / s + 1.0
+            _check_count(f"sweep.vary.{key}: {{start = {a:g}, stop = {b:g}, step = {s:g}}} "
+                         f"({n:.3g} values)", n)
             n = int(math.floor((b - a) / s + 1e-9)) + 1
             return [a + s * i for i in range(n)]
     raise CaseError(f"sweep.vary.{key} = {spec!r}: a list of values, or "
                     "{start, stop, num} or {start, stop, step}")
+
+
+def _check_count(what: str, n: float) -> None:
+    if not n <= MAX_POINTS:
+        raise CaseError(f"{what}: more than the {MAX_POINTS:,} points a sweep may have; split "
+                        "it into several sweeps")
+
+
+def point_count(mode: str, vary: dict) -> int:
+    """How many points the definition makes, without making them."""
+    lengths = [len(v) for v in vary.values()]
+    return lengths[0] if mode == "zip" and len(set(lengths)) == 1 else math.prod(lengths)
 
 
 def load_sweep(path) -> Sweep:
@@ -119,11 +145,17 @@ def load_sweep(path) -> Sweep:
     value fails before anything runs, naming the point)."""
     p = Path(path)
     try:
-        data = tomllib.loads(p.read_text())
+        data = tomllib.loads(p.read_text(encoding="utf-8-sig"))
     except FileNotFoundError:
         raise CaseError(f"sweep file {str(p)!r} not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"{p.name}: not valid TOML: {exc}") from None
+    except (tomllib.TOMLDecodeError, RecursionError) as exc:
+        raise CaseError(f"{p.name}: not valid TOML: "
+                        f"{exc if isinstance(exc, tomllib.TOMLDecodeError) else 'nested too deep'}"
+                        ) from None
+    except UnicodeDecodeError as exc:
+        raise CaseError(f"sweep file {str(p)!r}: not UTF-8 text (byte {exc.start})") from None
+    except IsADirectoryError:
+        raise CaseError(f"sweep file {str(p)!r} is a folder") from None
     sw = data.get("sweep")
     if not isinstance(sw, dict):
         raise CaseError(f"{p.name}: no [sweep] table")
@@ -136,6 +168,8 @@ def load_sweep(path) -> Sweep:
     mode = str(sw.get("mode", "grid"))
     if mode not in MODES:
         raise CaseError(f"sweep.mode = {mode!r}: one of {', '.join(MODES)}")
+    if not isinstance(sw.get("vary") or {}, dict):
+        raise CaseError(f"sweep.vary = {sw.get('vary')!r}: a table of case keys and their values")
     vary = {k: _values(k, v) for k, v in (sw.get("vary") or {}).items()}
     if not vary:
         raise CaseError(f"{p.name}: [sweep.vary] names no key to vary")
@@ -143,6 +177,11 @@ def load_sweep(path) -> Sweep:
     if not re.fullmatch(SAFE_NAME, name):
         raise CaseError(f"sweep.name = {name!r}: a folder name (letters, digits, '.', '_', "
                         "'-'; no path), since it names the output folder results/sweeps/<name>")
+    if mode == "grid":
+        _check_count(f"sweep.mode = 'grid' of {' x '.join(str(len(v)) for v in vary.values())} "
+                     f"values ({point_count(mode, vary):,} points)", point_count(mode, vary))
+    if not isinstance(sw.get("set") or {}, dict):
+        raise CaseError(f"sweep.set = {sw.get('set')!r}: a table of case keys and values")
     s = Sweep(name, base, mode, dict(sw.get("set") or {}), vary, str(p))
     s.points = plan_points(s)
     for pt in s.points:
@@ -276,7 +315,7 @@ def _file_key(key: str) -> str:
 
 
 def run_sweep(path, out_dir=None, workers: int = 2, scheduler: str | None = None,
-              progress=print, threads: int = 1):
+              progress=print, threads: int = 1, force: bool = False):
     """Load, estimate, execute (paper's executor: reuse, Dask, failures as outcomes), then
     the table, the plots and the report. Returns (sweep, table rows, report path)."""
     from .paper import execute
@@ -304,7 +343,7 @@ def run_sweep(path, out_dir=None, workers: int = 2, scheduler: str | None = None
 
     try:
         outcomes = execute(sweep.points, out, workers, scheduler, threads=threads,
-                           progress=tick)
+                           progress=tick, force=force)
     finally:
         if bar is not None:
             bar.close()
