@@ -43,7 +43,7 @@ def test_sigterm_keeps_outputs(tmp_path):
     import time
     out = tmp_path / "term"
     proc = subprocess.Popen([sys.executable, "-m", "iceload.cli", "run", "--quiet", "--out",
-                             str(out), "--set", "time.end=5.0"], stderr=subprocess.PIPE, text=True)
+                             str(out), "--set", "time.end=2.0"], stderr=subprocess.PIPE, text=True)
     loads = out / "loads.csv"
     deadline = time.time() + 300
     while time.time() < deadline and (not loads.exists() or len(loads.read_text().splitlines()) < 4):

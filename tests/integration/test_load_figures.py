@@ -5,9 +5,10 @@ import pytest
 
 import iceload
 
-# 2 x 2 m of ice at 0.25 m (128 particles) on the smooth column: contact at once, crushing
-# from about 0.05 s
+# 2 x 2 m of ice at 0.25 m (128 particles) on a smooth 0.5 m column (the free ice between
+# the driven side bands, 1 m, wider than it): contact at once, crushing from about 0.05 s
 SMALL = {"ice.spacing": 0.25, "ice.length": 2.0, "ice.width": 2.0, "time.end": 0.2,
+         "structure.diameter": 0.5,
          "time.ramp": 0.05, "time.startup": 0.05, "time.snapshot_interval": 0.0}
 
 
@@ -42,11 +43,12 @@ def test_crushed_ice_carries_the_load_and_the_energy_closes(two_cadences):
     e = s["energy_end"]
     assert s["energy_balance_error"] < 0.01
     assert e["crushing_work"] > 0.5 * e["internal"]
-    # the one warning this tiny case earns: its load keeps growing (2 m of ice between the
-    # driven band and the column: the crushed ice is trapped and compacted, 2 MN over the
-    # first half of its steady window, ~100 MN over the second), which the drift check
-    # reports; a real case has room for the crushed ice to extrude. Its case warns too: two
-    # particles through the ice, where the crushing peak is not resolution-converged
+    # the one warning this tiny case earns: its steady window is 0.08 s long and the load
+    # is still building in it (0.67 MN over its first half, 1.41 MN over the second), which
+    # the drift check reports. (On the 2 m column, wider than the free ice between the
+    # driven side bands, the bands drove the ice into the column: 2 MN, then ~100 MN; such a
+    # case is now refused.) Its case warns too: two particles through the ice, where the
+    # crushing peak is not resolution-converged
     assert s["steady_drift"] and len(s["warnings"]) == 2
     assert s["warnings"][0].startswith("ice.spacing = 0.25 puts 2 particles through")
     assert s["warnings"][1].startswith("the load drifts within the steady window")

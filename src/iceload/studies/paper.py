@@ -329,14 +329,24 @@ def _read_summary(out: Path) -> dict:
 
 
 def check_work(specs, out_dir, force: bool = False, threads: int = 1) -> None:
-    """Every run's memory, disk, work and geometry checked before any starts (preflight):
-    CaseError naming the runs over the limit, so that a study is refused whole and at once."""
+    """What ``--force`` lifts, checked for every run before any starts: memory, disk and work
+    (estimate.check_fits) and a mesh's width. CaseError naming the runs over a limit, so that
+    a study is refused whole and at once. A run whose case or structure cannot be read at all
+    is left to fail on its own, reported beside the others."""
     from ..errors import CaseError
-    from ..simulation.runner import preflight
+    from ..simulation.estimate import check_fits, estimate
+    from ..simulation.reference_loads import check_mesh_width, structure_width
     bad = []
     for spec in specs:
         try:
-            preflight(spec.case(), Path(out_dir), threads, force=force)
+            case = spec.case()
+            structure_width(case)
+        except CaseError:
+            continue
+        try:
+            check_fits(estimate(case, threads), Path(out_dir), force=force)
+            if not force:
+                check_mesh_width(case)
         except CaseError as exc:
             bad.append(f"{spec.name}: {exc}")
     if bad:
