@@ -121,7 +121,7 @@ def test_a_study_over_the_work_limit_is_refused_whole_before_any_run(tmp_path, c
     assert capsys.readouterr().out.count("needs --force") == 2
     with pytest.raises(CaseError, match="refused before any started"):
         from iceload.studies.pipeline import run_paper
-        run_paper(tmp_path / "paper", ["smooth"], ["symmetric"], {"ice.spacing": 0.5},
+        run_paper(tmp_path / "paper", ["smooth"], ["symmetric"], {"ice.spacing": 0.25},
                   workers=1, progress=lambda line: None, study_setting=False)
 
 
