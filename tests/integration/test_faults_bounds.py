@@ -142,6 +142,10 @@ def test_a_grid_too_large_is_refused_without_building_it(tmp_path, capsys):
                  '"ice.thickness" = {start = 0.5, stop = 0.6, num = 100}\n')
     assert main(["sweep", str(f), "--dry-run"]) == 2
     assert "(10,100 points)" in capsys.readouterr().err
+    f.write_text('[sweep]\nbase = "demo"\nmode = "zip"\n[sweep.vary]\n'
+                 f'"ice.spacing" = [{", ".join(["0.25"] * (MAX_POINTS + 1))}]\n')
+    assert main(["sweep", str(f), "--dry-run"]) == 2          # a zip of one long list
+    assert "a list of 10,001 values" in capsys.readouterr().err
     f.write_text('[sweep]\nbase = "demo"\n[sweep.vary]\n'
                  '"ice.spacing" = {start = 0.0, stop = 1e300, step = 1e-300}\n')
     assert main(["sweep", str(f), "--dry-run"]) == 2

@@ -106,6 +106,7 @@ def _range_values(key, spec) -> list:
     if isinstance(spec, list):
         if not spec:
             raise CaseError(f"sweep.vary.{key}: an empty list")
+        _check_count(f"sweep.vary.{key}: a list of {len(spec):,} values", len(spec))
         return spec
     if isinstance(spec, dict) and "start" in spec and "stop" in spec:
         a, b = float(spec["start"]), float(spec["stop"])
