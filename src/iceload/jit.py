@@ -41,9 +41,8 @@ CACHE_ENV = "NUMBA_CACHE_DIR"
 def _writable(folder: Path) -> bool:
     """Whether files can be made in ``folder`` (or, where it does not exist yet, in the
     nearest folder above it that does)."""
-    p = folder
-    while not p.exists() and p != p.parent:
-        p = p.parent
+    from .system import nearest_existing
+    p = nearest_existing(folder)
     return p.is_dir() and os.access(p, os.W_OK | os.X_OK)
 
 

@@ -32,11 +32,16 @@ def free_disk(path) -> float | None:
     """Free bytes on the disk that holds ``path`` (or the nearest folder above it that
     exists), or None where it cannot be told."""
     import shutil
+    try:
+        return float(shutil.disk_usage(nearest_existing(path)).free)
+    except OSError:
+        return None
+
+
+def nearest_existing(path):
+    """``path`` made absolute, or the nearest folder above it that exists."""
     from pathlib import Path
     p = Path(path).absolute()
     while not p.exists() and p != p.parent:
         p = p.parent
-    try:
-        return float(shutil.disk_usage(p).free)
-    except OSError:
-        return None
+    return p

@@ -13,7 +13,7 @@ import trimesh
 
 import iceload
 from iceload.cli import main
-from iceload.config.schema import ranges
+from iceload.config.ranges import ranges
 from iceload.errors import CaseError, SimulationBlowup
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -584,38 +584,3 @@ class CaseConfig(_Section):
         h = self.method.smoothing_factor * self.ice.spacing
         return 2.0 * h if self.method.kernel is KernelName.QUARTIC else h
 
-
-def _bounds(metadata) -> tuple[float | None, float | None, bool, bool]:
-    lo = hi = None
-    lo_open = hi_open = False
-    for m in metadata:
-        for name, strict in (("ge", False), ("gt", True)):
-            if getattr(m, name, None) is not None:
-                lo, lo_open = getattr(m, name), strict
-        for name, strict in (("le", False), ("lt", True)):
-            if getattr(m, name, None) is not None:
-                hi, hi_open = getattr(m, name), strict
-    return lo, hi, lo_open, hi_open
-
-
-def ranges(section: type[BaseModel] = None, prefix: str = "") -> list[tuple]:
-    """Every number of the case with its range: (key, low, high, low open, high open); a
-    tuple's components share one range (key ``ice.drift_velocity[]``). The contract's table
-    of ranges (docs/contract.md) is this list."""
-    import typing
-    section = section or CaseConfig
-    out = []
-    for name, field in section.model_fields.items():
-        key = prefix + name
-        ann = field.annotation
-        if isinstance(ann, type) and issubclass(ann, BaseModel):
-            out += ranges(ann, key + ".")
-        elif ann in (float, int):
-            out.append((key, *_bounds(field.metadata)))
-        elif typing.get_origin(ann) is tuple:
-            item = typing.get_args(ann)[0]
-            meta = getattr(item, "__metadata__", ())
-            if typing.get_origin(item) is Annotated or meta:
-                meta = [m for a in meta for m in (a.metadata if hasattr(a, "metadata") else [a])]
-            out.append((key + "[]", *_bounds(meta)))
-    return out

@@ -382,7 +382,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     figures = history.figures(_drive_depth(case, control),
                               _width_info(case, structure, model.dim))
     summary = _summary(case, model, state, solver, energy, wall, dt_stable, figures,
-                       status, message)
+                       status, message, width)
     summary.update(pressure.summary())
     summary["resumed_at"] = list(loop.resumed_at)
     summary["max_speed"] = loop.max_speed
@@ -507,7 +507,7 @@ def _width_info(case, structure, dim):
 
 
 def _summary(case, model, state, solver, energy, wall, dt, figures, status,
-             message) -> dict:
+             message, width) -> dict:
     n = solver.num_units         # "particles" are the elements for FEM (docs/contract.md, Outputs)
     mesh = not method_spec(case.method.name).is_sph
     failed = solver.failed_fraction(state)
@@ -537,7 +537,7 @@ def _summary(case, model, state, solver, energy, wall, dt, figures, status,
         "energy_balance_error": float(np.abs(energy["balance_error"]).max())
         if energy["balance_error"].size else 0.0,
         **_energy_split(energy),
-        **crushing_summary(case, structure_width(case, solver.structure)),
+        **crushing_summary(case, width),
         "sloping_references": sloping_references(case),
         **solver.structure.summary(),
         "version": __version__,
