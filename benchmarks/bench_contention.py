@@ -1,5 +1,5 @@
 """The demo on a shared machine: wall time with one competing busy process, against 1 thread
-and against the quiet machine (issue 14).
+and against the quiet machine.
 
 Each variant runs ``iceload run demo`` in a child process (warm Numba cache), with or without
 a busy-looping competitor process started just before it, with the thread count and the

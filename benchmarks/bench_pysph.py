@@ -67,7 +67,7 @@ MACH = 0.059             # approach speed of each ball / sqrt(K / rho)
 PYSPH_DT = 1e-8          # s, the case's fixed time step
 PYSPH_C = p_wave_speed(1e7, 0.3975, 1.0)   # m/s, P-wave speed of its E, nu, rho0
 
-ISSUE_PYSPH_RATE = 0.09  # M particle-steps/s: PySPH 1.0b2, OpenMP, 2 threads (the issue)
+PEER_PYSPH_RATE = 0.09  # M particle-steps/s: PySPH 1.0b2, OpenMP, 2 threads (measured when the target was set)
 SHIFT = np.array([-5.0, -5.0, 0.0])   # m, iceload's balls, clear of the 2 m column at x = y = 0
 TIE = 1e-9               # relative: pairs this close to r = 2h count as at the support (W = 0)
 NEIGHBOR_RULE = "j != i with r_ij < 2h (W_ij > 0), 2h = 3 dx, at t = 0"
@@ -174,10 +174,10 @@ def main():
                     help="OpenMP threads for PySPH and numba threads for iceload (default 2)")
     ap.add_argument("--steps", type=int, default=200, help="iceload steps timed (default 200)")
     ap.add_argument("--pysph-steps", type=int, default=200, help="PySPH steps (default 200)")
-    ap.add_argument("--skip-pysph", type=float, nargs="?", const=ISSUE_PYSPH_RATE,
+    ap.add_argument("--skip-pysph", type=float, nargs="?", const=PEER_PYSPH_RATE,
                     metavar="MPART_STEPS_PER_S",
                     help="do not run PySPH; take its M particle-steps/s as given "
-                         f"(default {ISSUE_PYSPH_RATE}, the issue's 1.0b2 figure on 2 threads)")
+                         f"(default {PEER_PYSPH_RATE}, the PySPH 1.0b2 rate on 2 threads measured when the target was set)")
     ap.add_argument("--dt", choices=("pysph", "cfl"), default="pysph",
                     help="iceload's step: PySPH's dt c/h (default) or its own CFL step")
     ap.add_argument("--json", metavar="OUT", help="write the numbers to this JSON file")

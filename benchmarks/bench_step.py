@@ -1,4 +1,4 @@
-"""Throughput of one full symmetric-renormalized SPH step (issue 6 reference lattice).
+"""Throughput of one full symmetric-renormalized SPH step (the step optimisation's reference lattice).
 
 Lattice NX x NY x NZ at dx = 0.1 m, h = 1.2 dx, cubic kernel, float64; the full step
 (kick, drift, neighbor check, deformation+stress pass, corrected-stress pass, momentum pass,

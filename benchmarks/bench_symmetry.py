@@ -9,7 +9,7 @@ row is summed; the sync then overwrites the ghosts' rows, so the answer is the s
 is advanced --advance steps at the whole model's stable step (the ice in contact and
 crushing), then the three are timed over --steps steps in turn, --rounds times (the best
 round kept: the host is shared). Printed: ms per step, particles (real + mirror), half /
-whole. The whole model's cost is the reference: the issue's target is half / whole <= 0.55.
+whole. The whole model's cost is the reference: the target set for it is half / whole <= 0.55.
 
     python benchmarks/bench_symmetry.py [--case paper-smooth] [--method symmetric]
         [--advance 1000] [--steps 100] [--rounds 3] [--threads 2]

@@ -82,7 +82,7 @@ def header(threads: int, extra: str = "") -> None:
 def lattice_case(nx: int, ny: int, nz: int, dx: float = DEFAULT_DX, method: str = "symmetric",
                  h_factor: float = 1.2, overrides: dict | None = None):
     """The demo case (smooth rigid column, elastic-plastic ice with failure) with its ice sheet
-    replaced by an NX x NY x NZ lattice at spacing dx (the issue-6 reference lattice for
+    replaced by an NX x NY x NZ lattice at spacing dx (the step-optimisation reference lattice for
     60 x 60 x 5 at 0.1 m), formulation ``method``."""
     return iceload.load_case("demo", {"ice.spacing": dx, "ice.length": nx * dx,
                                       "ice.width": ny * dx, "ice.thickness": nz * dx,

@@ -1,4 +1,4 @@
-"""The smooth column's crushing load against the particle spacing (issue 13's resolution check).
+"""The smooth column's crushing load against the particle spacing (the crushed-ice model's resolution check).
 
 Runs ``paper-smooth`` (the study's ice and column, crushed-ice model) for each formulation and
 spacing, one run after the other with all threads, reusing a finished run of the same case in
@@ -6,7 +6,7 @@ spacing, one run after the other with all threads, reusing a finished run of the
 (summary.json ``mean_horizontal_force_stderr``, from the load's integrated autocorrelation
 time), the crushing peak, and each spacing's departure from the finest one.
 
-The check is the issue's: the steady mean and the crushing peak within +-15 % across the
+The check is the one asked of it: the steady mean and the crushing peak within +-15 % across the
 spacings, read here as every spacing within +-15 % of the finest one (the best estimate). Because a crushing load fluctuates in correlated cycles, the table also says whether
 each departure is larger than twice the combined standard error (significant) or not (the
 runs cannot tell the spacings apart at that length): a 1 s run at 0.25 m has about a dozen
@@ -24,7 +24,7 @@ from pathlib import Path
 
 from iceload.studies.paper import RunSpec, reusable, run_one
 
-TOLERANCE = 0.15      # the issue's +-15 %
+TOLERANCE = 0.15      # the +-15 % target
 
 
 def spec_for(method: str, spacing: float, end: float, extra) -> RunSpec:

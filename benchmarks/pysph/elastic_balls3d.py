@@ -1,5 +1,5 @@
-# Copied unchanged (below this header) from bench/pysph/elastic_balls3d.py of the brief, the
-# PySPH peer case of the iceload-vs-PySPH comparison; run by benchmarks/bench_pysph.py in
+# Copied unchanged (below this header) from the PySPH peer benchmark supplied with the project,
+# the PySPH peer case of the iceload-vs-PySPH comparison; run by benchmarks/bench_pysph.py in
 # benchmarks/.pysph-venv (see setup_venv.sh). Keep it unchanged: the ball geometry is mirrored
 # in bench_pysph.py (ball_positions), which checks the particle count PySPH reports.
 """3D analogue of PySPH's rings.py (Gray, Monaghan & Swift 2001 elastic

@@ -97,12 +97,12 @@ Work.__doc__ = ("Cumulative work per particle (or element), J: stress work V sig
                 "plastic work, crushed-layer work.")
 
 # --------------------------------------------------------------------------- contact, motion
-Surface = namedtuple("Surface", "kind radius dim origin spacing distance gradient face motion")
+Surface = namedtuple("Surface", "kind radius dim origin spacing distance gradient face pose")
 Surface.__doc__ = ("The structure's surface for the contact pass: kind (contact.loops ANALYTIC "
                    "or GRID), column radius (m), dimension, the signed-distance grid (origin "
                    "(3,), spacing, distance (nx, ny, nz), gradient (nx, ny, nz, 3), face "
-                   "(nx, ny, nz) int32; empty for the analytic column) and the axis motion "
-                   "(ux, uy, rz, vx, vy, wz) at the waterline.")
+                   "(nx, ny, nz) int32; empty for the analytic column) and the structure's pose "
+                   "(geometry/pose.py: translation, rotation, velocity, angular velocity).")
 
 Penalty = namedtuple("Penalty", "stiffness damping static_friction friction distance")
 Penalty.__doc__ = ("Penalty contact: stiffness k (N/m), damping (fraction of critical), "

@@ -1,5 +1,5 @@
-"""Every script in benchmarks/ still runs (issue 15: a benchmark that the README's profile
-cites had silently stopped running). Each is run at a tiny size in a child process; the
+"""Every script in benchmarks/ still runs (a benchmark that the README's profile cites
+had once silently stopped running). Each is run at a tiny size in a child process; the
 figures themselves are not checked here (timings on a shared machine are not a test)."""
 import subprocess
 import sys

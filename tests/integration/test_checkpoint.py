@@ -1,4 +1,4 @@
-"""Checkpoint and restart (issue 14): a run stopped at t1 and resumed to t2 writes the same
+"""Checkpoint and restart: a run stopped at t1 and resumed to t2 writes the same
 loads.csv, energy.csv and local_pressure.csv, byte for byte, as one run straight to t2 (same
 threads); a SIGKILL while a checkpoint is written leaves the previous one usable; a checkpoint
 that does not fit is refused with exit 2."""
@@ -106,6 +106,19 @@ def test_beam_column_with_add_ons_resumes_exactly(tmp_path):
     tips lie half a spacing off the lattice: first contact at 0.07 s)."""
     _stop_and_resume("demo-pyramids", {**SMALL, "structure.model": "beam", "time.end": 0.1},
                      tmp_path, stop_at=2900)
+
+
+def test_oscillator_and_moving_structure_resume_exactly(tmp_path):
+    """The oscillator's own state (its displacement, velocity and peaks, plain numbers of the
+    structure) and the pose the contact reads; a rigid column moved through still ice."""
+    r = _stop_and_resume("demo", {**SMALL, "structure.model": "oscillator",
+                                  "structure.oscillator.mass": 2.0e4}, tmp_path / "osc",
+                         stop_at=900)
+    assert r.summary["oscillator"]["peak_displacement_m"] > 0.0
+    r = _stop_and_resume("demo", {**SMALL, "ice.drift_velocity": [0.0, 0.0, 0.0],
+                                  "structure.motion.velocity": [-1.5, 0.0, 0.0]},
+                         tmp_path / "moving", stop_at=900)
+    assert r.summary["motion"]["displacement_m"][0] == pytest.approx(-1.5 * 0.03)
 
 
 def test_finished_run_extended_equals_run_to_the_later_end(tmp_path):

@@ -1,4 +1,4 @@
-"""Faults a user or a machine can cause (issue 14): each one gives a clear message and an
+"""Faults a user or a machine can cause: each one gives a clear message and an
 exit status, never a hang, a traceback, a silent success or a lost file."""
 import json
 import math

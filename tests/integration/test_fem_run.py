@@ -207,7 +207,7 @@ def test_cli_demo_fem_run_writes_the_usual_outputs(tmp_path):
 
 
 def test_bar_peak_force_agrees_with_symmetric_sph(bar):
-    """Issue 5: SPH (symmetric) and FEM within 5 % on the peak contact force of the elastic bar.
+    """SPH (symmetric) and FEM within 5 % on the peak contact force of the elastic bar.
     Compared as the peak of the force averaged over 0.05 ms windows (a box filter like the one
     of loads.csv; the contact lasts 0.85 ms): the raw per-step peaks are the Gibbs overshoot of
     each discretisation at the wave front (1.16 and 1.10 x rho c v0 A for SPH and FEM)."""

@@ -1,4 +1,4 @@
-"""Fuzzing the case input (issue 14): the built-in cases mutated at random - a value replaced
+"""Fuzzing the case input: the built-in cases mutated at random - a value replaced
 by a wrong type, NaN/inf, a huge or tiny number, a key or table removed, an unknown key
 added, the file's encoding broken - go through `iceload validate` and, where valid and small,
 a few steps of `iceload run`. Each must exit 0 or 2 (3 for a blow-up), never with a traceback;

@@ -31,7 +31,7 @@ def test_the_contract_can_fail(tmp_path):
     assert r.returncode != 0 and "BROKEN" in r.stdout
 
 
-MAX_KERNEL_PARAMETERS = 12     # issue 15: passes take records (iceload.records), not arrays
+MAX_KERNEL_PARAMETERS = 12     # the kernel data contract: passes take records (iceload.records), not arrays
 
 
 def _compiled_functions_with_many_parameters(source: str, limit: int):

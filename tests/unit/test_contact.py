@@ -7,6 +7,7 @@ import pytest
 from iceload.contact.loops import ANALYTIC, contact_pass, support_reaction
 from iceload.contact.penalty import penalty_force, penalty_stiffness
 from iceload.geometry.cylinder import cylinder_sdf
+from iceload.geometry.pose import identity_pose
 from iceload.records import ContactOut, Penalty, Surface
 
 
@@ -66,7 +67,7 @@ def test_contact_pass_on_cylinder():
     face = np.zeros(3, dtype=np.int32)
     empty = (np.zeros(3), 1.0, np.zeros((0, 0, 0)), np.zeros((0, 0, 0, 3)),
              np.zeros((0, 0, 0), dtype=np.int32))
-    contact_pass(x, v, m, ignore, Surface(ANALYTIC, 1.0, 3, *empty, np.zeros(6)),
+    contact_pass(x, v, m, ignore, Surface(ANALYTIC, 1.0, 3, *empty, identity_pose()),
                  Penalty(1.0e6, 0.0, 0.0, 0.0, 0.05), 1e-5, ContactOut(force, point, face))
     assert force[0] == pytest.approx([-1.0e6 * 0.03, 0.0, 0.0])
     assert point[0] == pytest.approx([-1.0, 0.0, 0.0])

@@ -62,3 +62,41 @@ def test_register_refuses_a_clash():
         register(replace(method_spec("mls"), label="other"))
     with pytest.raises(ValueError, match="built-in"):
         unregister("mls")
+
+
+# ---------------------------------------------------------------- failure modes
+def test_every_list_of_failure_modes_is_the_registry():
+    """The schema's names, the compiled codes, FEM's mapping and the LS-DYNA IEROD table are
+    all read from iceload/failure_modes.py."""
+    from iceload.config.schema import FailedParticles
+    from iceload.constitutive import failure
+    from iceload.failure_modes import FAILURE_MODES, LEAVES_SUMS
+    from iceload.fem.loops import fem_stress_mode
+    from iceload.io.lsdyna import IEROD
+    names = [m.name for m in FAILURE_MODES]
+    assert [f.value for f in FailedParticles] == names
+    assert len({m.code for m in FAILURE_MODES}) == len(FAILURE_MODES)
+    assert IEROD == {m.name: m.ierod for m in FAILURE_MODES}
+    assert (failure.KEEP, failure.REMOVE, failure.CRUSHED) == (0, 2, 4)
+    for m in FAILURE_MODES:
+        assert m.leaves_sums in LEAVES_SUMS and m.fem in names
+        assert failure.failed_mode_code(m.name) == m.code
+    # FEM: a failed element goes on as crushed ice in the crushed mode, else only flagged
+    assert fem_stress_mode(failure.CRUSHED) == failure.CRUSHED
+    assert fem_stress_mode(failure.REMOVE) == failure.KEEP
+
+
+def test_the_one_skip_mask_follows_each_modes_rule():
+    """leaving_sums: never, every failed particle, or the failed particles loosened into
+    rubble (volumetric strain above constitutive/crushed.LOOSE_STRAIN)."""
+    import numpy as np
+    from iceload.constitutive.crushed import LOOSE_STRAIN
+    from iceload.constitutive.failure import failed_mode_code, leaving_sums
+    failed = np.array([0, 1, 1, 0], dtype=np.uint8)
+    crush = np.zeros((4, 2))
+    crush[2, 1] = 2.0 * LOOSE_STRAIN          # failed and loose
+    crush[3, 1] = 2.0 * LOOSE_STRAIN          # loose but never failed: stays
+    out = np.ones(4, dtype=np.uint8)
+    assert list(leaving_sums(failed_mode_code("keep"), failed, crush, out)) == [0, 0, 0, 0]
+    assert list(leaving_sums(failed_mode_code("remove"), failed, crush, out)) == [0, 1, 1, 0]
+    assert list(leaving_sums(failed_mode_code("crushed"), failed, crush, out)) == [0, 0, 1, 0]

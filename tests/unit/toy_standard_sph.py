@@ -54,7 +54,7 @@ class StandardSPH:
         grad = kernel_gradient(dx, self.model.sph.h, self.model.sph.kernel, self.model.dim)
         return i, j, grad
 
-    def internal_acceleration(self, state, nlist, dt: float) -> None:
+    def internal_acceleration(self, state, nlist, dt: float, skip=None) -> None:
         m = self.model
         mat = m.material
         i, j, grad = self._pairs(state, nlist)

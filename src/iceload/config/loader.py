@@ -70,8 +70,11 @@ def _read_source(name_or_path: str | Path) -> dict[str, Any]:
         if str(name_or_path) not in names:
             raise CaseError(f"case {str(name_or_path)!r} is neither a file nor a built-in case "
                             f"(built-in: {', '.join(names)})")
-        text = resources.files(_BUILTIN_PACKAGE).joinpath(f"{name_or_path}.toml").read_text()
+        folder = resources.files(_BUILTIN_PACKAGE)
+        text = folder.joinpath(f"{name_or_path}.toml").read_text()
         origin = f"built-in case {name_or_path!r}"
+        # a built-in case's mesh lies beside it in the package
+        path = Path(str(folder.joinpath(f"{name_or_path}.toml")))
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -15,6 +15,7 @@ from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from ..failure_modes import FAILURE_MODES
 from .methods import METHOD_NAMES, METHODS, method_spec, registered
 
 
@@ -33,12 +34,9 @@ class KernelName(str, Enum):
     QUARTIC = "quartic"
 
 
-class FailedParticles(str, Enum):
-    KEEP = "keep"
-    ZERO_STRESS = "zero_stress"
-    REMOVE = "remove"
-    PRESSURE_ONLY = "pressure_only"
-    CRUSHED = "crushed"
+# what failed ice becomes: the names of the failure-mode registry (iceload/failure_modes.py)
+FailedParticles = Enum("FailedParticles", {m.name.upper(): m.name for m in FAILURE_MODES},
+                       type=str)
 
 
 class ErosionMass(str, Enum):
@@ -55,8 +53,10 @@ class StructureShape(str, Enum):
 
 
 class StructureModel(str, Enum):
+    """The structure models by name (structure/models.py registers one class per name)."""
     RIGID = "rigid"
     BEAM = "beam"
+    OSCILLATOR = "oscillator"
 
 
 SAFE_NAME = r"^[A-Za-z0-9][A-Za-z0-9._-]{0,99}$"
@@ -378,6 +378,22 @@ class BeamSection(_Section):
     added_mass: float = Field(0.0, ge=0.0, le=1.0e7, description="kg/m of column, e.g. internal water")
 
 
+class OscillatorSection(_Section):
+    """A one-degree-of-freedom structure (structure.model = "oscillator"): the whole
+    structure, rigid, on a linear spring and a viscous damper at the waterline, moving in
+    the drift direction only (the unit vector of the ice's drift relative to the structure)."""
+    mass: float = Field(1.0e5, gt=0.0, le=1.0e12, description="kg, the modal mass")
+    frequency: float = Field(5.0, gt=0.0, le=1.0e3, description="Hz, undamped natural frequency")
+    damping_ratio: float = Field(0.02, ge=0.0, lt=1.0, description="fraction of critical")
+
+
+class MotionSection(_Section):
+    """A prescribed motion of a rigid structure: a constant velocity, reached over
+    time.ramp as the ice's drift is."""
+    velocity: tuple[Speed, Speed, Speed] = Field(
+        (0.0, 0.0, 0.0), description="m/s of the structure (0: fixed)")
+
+
 class PyramidsSection(_Section):
     """Pyramidal ice-breaking add-ons around the column at the waterline (docs/physics.md section 1)."""
     count: int = Field(8, ge=1, le=64)
@@ -414,6 +430,8 @@ class StructureSection(_Section):
     friction: float = Field(0.01, ge=0.0, le=MAX_FRICTION, description="Coulomb coefficient ice-structure")
     static_friction: float = Field(-1.0, ge=-1.0, le=MAX_FRICTION, description="Coulomb static coefficient; < 0 = friction")
     beam: BeamSection = BeamSection()
+    oscillator: OscillatorSection = OscillatorSection()
+    motion: MotionSection = MotionSection()
     pyramids: PyramidsSection = PyramidsSection()
     ring: RingSection = RingSection()
     mesh: MeshSection = MeshSection()
@@ -434,6 +452,11 @@ class StructureSection(_Section):
             raise ValueError(f"structure.mesh.file = {self.mesh.file!r}: applies only to "
                              f"structure.shape = 'mesh' (the shape is {self.shape.value!r}; set "
                              "the shape or remove the key)")
+        if any(self.motion.velocity) and self.model is not StructureModel.RIGID:
+            raise ValueError(f"structure.motion.velocity = {list(self.motion.velocity)} with "
+                             f"structure.model = {self.model.value!r}: a prescribed motion "
+                             "moves a rigid structure (a moving base under an elastic "
+                             "structure is not modelled)")
         if not self.base_z < 0.0 < self.top_z:
             raise ValueError(f"structure.base_z = {self.base_z:g}, top_z = {self.top_z:g}: "
                              "the column must cross the waterline (base_z < 0 < top_z)")
@@ -515,6 +538,10 @@ class CaseConfig(_Section):
             raise ValueError(f"case.symmetry = 'xz' with ice.drift_velocity = "
                              f"{list(self.ice.drift_velocity)}: a drift across the plane y = 0 "
                              "is not symmetric about it (its y component must be 0)")
+        if self.structure.motion.velocity[1] != 0.0:
+            raise ValueError(f"case.symmetry = 'xz' with structure.motion.velocity = "
+                             f"{list(self.structure.motion.velocity)}: a motion across the "
+                             "plane y = 0 is not symmetric about it (its y component must be 0)")
         cells = int(round(self.ice.width / self.ice.spacing))
         if cells % 2:
             raise ValueError(f"case.symmetry = 'xz': ice.width / ice.spacing = "
@@ -573,6 +600,15 @@ class CaseConfig(_Section):
                    3.0 * rho * g * self.ice.length ** 2 / h)
 
     # convenience -----------------------------------------------------------------
+    @property
+    def relative_drift(self) -> tuple[float, float, float]:
+        """The ice's drift relative to the structure (m/s): ice.drift_velocity less
+        structure.motion.velocity. Every figure that reads "the drift" (the travel, the
+        reference's width across it, the steady window, the time-step estimate, the speed
+        warning) reads this one."""
+        return tuple(float(a - b) for a, b in zip(self.ice.drift_velocity,
+                                                   self.structure.motion.velocity))
+
     @property
     def static_friction(self) -> float:
         s = self.structure.static_friction

@@ -2,12 +2,14 @@
 
 A particle fails when its max principal stress (tension positive) reaches
 ``max_principal_stress`` or its von Mises stress reaches sqrt(3) * ``max_shear_stress``.
-Modes (integer codes fixed when the solver is built, from FailedParticles):
-KEEP - flagged only; ZERO_STRESS - carries no stress, stays in the sums;
-REMOVE - no stress and leaves every SPH sum; PRESSURE_ONLY - keeps a compressive pressure
-p = max(0, p - K tr(D) dt) and no deviatoric or tensile stress; CRUSHED - a granular solid
-without tension whose strength rises with the pressure (constitutive/crushed.py; handled in
-constitutive/ice.py, not here).
+The modes are the entries of the registry (iceload/failure_modes.py), whose integer codes the
+compiled stress update branches on: KEEP - flagged only; ZERO_STRESS - carries no stress,
+stays in the sums; REMOVE - no stress and leaves every SPH sum; PRESSURE_ONLY - keeps a
+compressive pressure p = max(0, p - K tr(D) dt) and no deviatoric or tensile stress;
+CRUSHED - a granular solid without tension whose strength rises with the pressure
+(constitutive/crushed.py; handled in constitutive/ice.py, not here). ``leaving_sums`` is the
+one skip mask of the SPH formulations: which failed particles leave the sums, as the
+mode's entry says.
 """
 from __future__ import annotations
 
@@ -15,20 +17,37 @@ import math
 
 from numba import njit
 
+import numpy as np
+
+from ..failure_modes import BY_CODE, BY_NAME, failure_mode
+from .crushed import rubble
 from .plasticity import von_mises
 
-KEEP = 0
-ZERO_STRESS = 1
-REMOVE = 2
-PRESSURE_ONLY = 3
-CRUSHED = 4
-
-_CODES = {"keep": KEEP, "zero_stress": ZERO_STRESS, "remove": REMOVE,
-          "pressure_only": PRESSURE_ONLY, "crushed": CRUSHED}
+# the registry's codes, as the compiled update sees them (module constants Numba freezes)
+KEEP = BY_NAME["keep"].code
+ZERO_STRESS = BY_NAME["zero_stress"].code
+REMOVE = BY_NAME["remove"].code
+PRESSURE_ONLY = BY_NAME["pressure_only"].code
+CRUSHED = BY_NAME["crushed"].code
 
 
 def failed_mode_code(mode) -> int:
-    return _CODES[getattr(mode, "value", mode)]
+    return failure_mode(mode).code
+
+
+def leaving_sums(code: int, failed: np.ndarray, crush: np.ndarray,
+                 out: np.ndarray) -> np.ndarray:
+    """out[i] = 1 for the particles that leave the SPH sums under failure mode ``code``
+    (its registry entry's ``leaves_sums``: never, every failed particle, or the failed
+    particles that have loosened into rubble), else 0; returns ``out``."""
+    rule = BY_CODE[code].leaves_sums
+    if rule == "failed":
+        out[:] = failed
+    elif rule == "rubble":
+        rubble(failed, crush, out)
+    else:
+        out[:] = 0
+    return out
 
 
 @njit(cache=True, inline="always")

@@ -1,10 +1,11 @@
 """Contact loop driver: every particle against the structure's signed-distance function.
 
 The structure is either the exact smooth column (ANALYTIC) or a signed-distance grid (GRID).
-A structure that moves (the beam column) is described by the offset (ux, uy) and twist rz of
-its axis at the waterline and their rates: the query point is mapped into the structure's
-undeformed frame, the normal back to the world frame, and friction and damping act on the
-velocity relative to the surface.
+Where it is and how it moves is its pose (geometry/pose.py: translation t, rotation R,
+velocity v, angular velocity w): the query point is mapped into the structure's own frame
+(R^T (x - t)), the normal back to the world frame (R n), and friction and damping act on the
+velocity relative to the surface (v + w x (x - t)). A prescribed translation, the bending of
+an elastic column and an oscillator's swing are all a pose.
 """
 from __future__ import annotations
 
@@ -27,14 +28,14 @@ def contact_pass(x, v, mass, ignore, surface, law, dt, out):
     """out.force[i] = contact force on particle i (N); out.point[i] = its surface point (m);
     out.face[i] = index of the structure face it touches (-1 if none).
 
-    Records (records.py): surface Surface (its motion = (ux, uy, rz, vx, vy, wz) of the
-    structure's axis at the waterline), law Penalty, out ContactOut.
+    Records (records.py): surface Surface (its pose: geometry/pose.py, t = pose[0:3],
+    R = pose[3:12] row-major, v = pose[12:15], w = pose[15:18]), law Penalty, out ContactOut.
     ``ignore[i]`` excludes a particle (failed particles when failed_contact is off).
     """
     kind = surface.kind
     radius = surface.radius
     dim = surface.dim
-    motion = surface.motion
+    pose = surface.pose
     origin = surface.origin
     h = surface.spacing
     dist = surface.distance
@@ -44,9 +45,11 @@ def contact_pass(x, v, mass, ignore, surface, law, dt, out):
     point = out.point
     face_out = out.face
     n = x.shape[0]
-    ux, uy, rz, sx, sy, wz = motion[0], motion[1], motion[2], motion[3], motion[4], motion[5]
-    c = math.cos(rz)
-    s = math.sin(rz)
+    t0, t1, t2 = pose[0], pose[1], pose[2]
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (pose[3], pose[4], pose[5], pose[6], pose[7],
+                                                   pose[8], pose[9], pose[10], pose[11])
+    sv0, sv1, sv2 = pose[12], pose[13], pose[14]
+    om0, om1, om2 = pose[15], pose[16], pose[17]
     for i in prange(n):
         force[i, 0] = 0.0
         force[i, 1] = 0.0
@@ -54,12 +57,13 @@ def contact_pass(x, v, mass, ignore, surface, law, dt, out):
         face_out[i] = -1
         if ignore[i]:
             continue
-        # into the structure frame: subtract the offset, rotate by -rz
-        y0 = x[i, 0] - ux
-        y1 = x[i, 1] - uy
-        q0 = c * y0 + s * y1
-        q1 = -s * y0 + c * y1
-        q2 = x[i, 2]
+        # into the structure's frame: q = R^T (x - t)
+        y0 = x[i, 0] - t0
+        y1 = x[i, 1] - t1
+        y2 = x[i, 2] - t2
+        q0 = r00 * y0 + r10 * y1 + r20 * y2
+        q1 = r01 * y0 + r11 * y1 + r21 * y2
+        q2 = r02 * y0 + r12 * y1 + r22 * y2
         f = -1
         if kind == ANALYTIC:
             d, m0, m1, m2 = cylinder_sdf(q0, q1, q2, radius, dim)
@@ -69,13 +73,15 @@ def contact_pass(x, v, mass, ignore, surface, law, dt, out):
             continue
         if kind == ANALYTIC and face.size > 0:
             f = nearest_face(origin, h, face, q0, q1, q2)
-        n0 = c * m0 - s * m1
-        n1 = s * m0 + c * m1
-        n2 = m2
-        # velocity of the surface at the particle: axis translation + twist
-        w0 = v[i, 0] - (sx - wz * y1)
-        w1 = v[i, 1] - (sy + wz * y0)
-        f0, f1, f2 = penalty_force(d, n0, n1, n2, w0, w1, v[i, 2], mass[i], law, dt)
+        # the normal back into the world: R m
+        n0 = r00 * m0 + r01 * m1 + r02 * m2
+        n1 = r10 * m0 + r11 * m1 + r12 * m2
+        n2 = r20 * m0 + r21 * m1 + r22 * m2
+        # velocity relative to the surface there: v_i - (v + w x (x - t))
+        w0 = v[i, 0] - (sv0 + om1 * y2 - om2 * y1)
+        w1 = v[i, 1] - (sv1 + om2 * y0 - om0 * y2)
+        w2 = v[i, 2] - (sv2 + om0 * y1 - om1 * y0)
+        f0, f1, f2 = penalty_force(d, n0, n1, n2, w0, w1, w2, mass[i], law, dt)
         force[i, 0] = f0
         force[i, 1] = f1
         force[i, 2] = f2
@@ -153,8 +159,8 @@ def sdf_arrays(structure):
 
 def surface_record(structure, grid) -> Surface:
     """The structure's records.Surface for the contact pass: its kind, radius, dimension, the
-    grid ``grid`` (sdf_arrays, kept by the solver) and its current axis motion."""
-    return Surface(structure.kind, structure.radius, structure.dim, *grid, structure.motion)
+    grid ``grid`` (sdf_arrays, kept by the solver) and its current pose."""
+    return Surface(structure.kind, structure.radius, structure.dim, *grid, structure.pose)
 
 
 @njit(cache=True, parallel=True)

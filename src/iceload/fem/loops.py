@@ -11,7 +11,8 @@ import math
 import numpy as np
 from numba import get_thread_id, njit, prange
 
-from ..constitutive.failure import CRUSHED, KEEP
+from ..constitutive.failure import CRUSHED
+from ..failure_modes import BY_CODE, BY_NAME
 from ..constitutive.ice import advance_particle_stress
 from ..constitutive.materials import MAT_C
 from .elements import (bulk_viscosity, characteristic_length, hex_gradient, hourglass_coefficient,
@@ -24,9 +25,10 @@ SCRATCH_STRIDE = 8
 
 def fem_stress_mode(failed_mode: int) -> int:
     """The mode element_pass's stress update takes for a case's ``method.failed_particles``:
-    CRUSHED stays crushed (a failed element goes on as crushed ice); any other mode is KEEP
-    (the stress update only flags the failure; the element pass erodes the element)."""
-    return CRUSHED if failed_mode == CRUSHED else KEEP
+    the mode's registry entry's ``fem`` (iceload/failure_modes.py): crushed stays crushed (a
+    failed element goes on as crushed ice); the others keep (the stress update only flags
+    the failure; the element pass erodes the element)."""
+    return BY_NAME[BY_CODE[failed_mode].fem].code
 
 
 @njit(cache=True, inline="always")

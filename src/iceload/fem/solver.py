@@ -8,8 +8,8 @@ State's per-point stress / plastic strain / density are the nodal means of the l
 (for output), and ``state.failed`` marks nodes without a live element (out of the contact).
 
 Step recipe: half kick -> drift -> element pass (gradient, Jaumann + J2 + failure, erosion,
-bulk viscosity, nodal forces with hourglass control) -> node gather -> contact -> structure
--> half kick. Energy: stress work and plastic work per element; hourglass and bulk-viscosity
+bulk viscosity, nodal forces with hourglass control) -> node gather -> contact -> half kick
+(the structure's own step follows, in the runner's coupler: simulation/coupler.py). Energy: stress work and plastic work per element; hourglass and bulk-viscosity
 dissipation in ``viscous_dissipation``; erosion keeps the eroded elements' stress work in the
 internal energy (it is what left with them, ``eroded_energy``) and, with erosion_mass =
 "remove", books the kinetic energy of the removed mass (``eroded_kinetic``).
@@ -39,7 +39,6 @@ from ..motion.integrator import drift
 from ..motion.points import PointKinematics
 from ..records import (Adjacency, ElementControl, ElementFieldsIn, ElementOut, Elements,
                        ElementScratch, Erosion, IceFields, Law, NodeFieldsOut, Work)
-from ..structure.structure import record_structure_loads
 from .builder import build_fem
 from .loops import (SCRATCH_STRIDE, element_pass, fem_stress_mode, min_live, node_pass,
                     remove_eroded_mass, scale_masses)
@@ -126,7 +125,6 @@ class FEMSolver(PointKinematics):
         drift(state.position, state.velocity, dt)
         self._internal(state, dt)
         self._contact(state, dt)
-        record_structure_loads(self.structure, state, dt)
         self._kick(state, vb, 0.5 * dt, False)
         state.velocity[self._plane, 1] = 0.0
         state.t += dt

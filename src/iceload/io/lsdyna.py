@@ -51,12 +51,13 @@ import numpy as np
 
 from .._version import __version__
 from ..errors import CaseError
+from ..failure_modes import FAILURE_MODES, failure_mode
 
 FORM = {"symmetric": 3, "total_lagrangian": 8, "mls": 12}
 FORM_NAMES = {3: "symmetric renormalized approximation",
               8: "total Lagrangian formulation with renormalization",
               12: "moving least-squares based formulation (MPP only)"}
-IEROD = {"keep": 0, "zero_stress": 1, "remove": 2, "pressure_only": 3, "crushed": 1}
+IEROD = {m.name: m.ierod for m in FAILURE_MODES}      # the failure-mode registry's
 
 # part, section, material and set numbers of the deck
 ICE, STRUCTURE = 1, 2
@@ -192,20 +193,15 @@ def unmatched_options(case, sph: bool) -> list[str]:
     m = case.method
     mode = _value(m.failed_particles)
     out = []
-    if mode == "crushed":
-        if sph:
-            out.append("method.failed_particles = 'crushed' (granular crushed-ice layer, "
-                       "[ice.crushed]): no equivalent; written as IEROD = 1, the study's "
-                       "zero_stress")
-        else:
-            out.append("method.failed_particles = 'crushed': LS-DYNA erodes a failed solid at "
-                       "once (MAT_ADD_EROSION); iceload keeps it as crushed ice ([ice.crushed]) "
-                       "and erodes it only when distorted (method.fem.erosion_min_length)")
+    note = failure_mode(mode).lsdyna_note      # the failure-mode registry's, for IEROD
+    if sph and note:
+        out.append(f"method.failed_particles = {mode!r}: {note}")
+    elif mode == "crushed":
+        out.append("method.failed_particles = 'crushed': LS-DYNA erodes a failed solid at "
+                   "once (MAT_ADD_EROSION); iceload keeps it as crushed ice ([ice.crushed]) "
+                   "and erodes it only when distorted (method.fem.erosion_min_length)")
     elif mode == "pressure_only":
-        out.append("method.failed_particles = 'pressure_only': IEROD = 3 keeps the volumetric "
-                   "response only with an EOS, which MAT_PLASTIC_KINEMATIC has not"
-                   if sph else
-                   "method.failed_particles = 'pressure_only': a failed solid is eroded")
+        out.append("method.failed_particles = 'pressure_only': a failed solid is eroded")
     elif mode == "keep" and not sph:
         out.append("method.failed_particles = 'keep': no MAT_ADD_EROSION written (failure "
                    "only flagged)")
@@ -239,6 +235,12 @@ def unmatched_options(case, sph: bool) -> list[str]:
     if _value(st.model) == "beam":
         out.append("structure.model = 'beam' (elastic Timoshenko column): written as a "
                    "rigid, fixed structure")
+    if _value(st.model) == "oscillator":
+        out.append("structure.model = 'oscillator' (a mass on a spring and damper): written "
+                   "as a rigid, fixed structure")
+    if any(st.motion.velocity):
+        out.append(f"structure.motion.velocity = {list(st.motion.velocity)}: the structure "
+                   "is written fixed (its prescribed motion is not written)")
     if case.static_friction != st.friction:
         out.append(f"static friction {case.static_friction:g} / dynamic {st.friction:g}: "
                    f"written as LS-DYNA's decay FD + (FS-FD) exp(-DC v) with DC = "

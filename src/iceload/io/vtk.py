@@ -79,8 +79,7 @@ class VTKWriter:
         if self.structure is not None:
             s = self.structure
             sname = f"structure_{k:05d}.vtp"
-            offset = np.array([s.motion[0], s.motion[1], 0.0])
-            write_vtp(self.vtk_dir / sname, np.asarray(s.mesh.vertices) + offset, s.mesh.faces,
+            write_vtp(self.vtk_dir / sname, s.world_vertices(), s.mesh.faces,
                       {"contact_pressure": frame.face_pressure,
                        "peak_contact_pressure": s.face_peak_pressure,
                        "contact_impulse": s.face_impulse,

@@ -114,7 +114,7 @@ def setup(case: CaseConfig, position: np.ndarray | None = None,
     # contact throws off at up to EJECTA_SPEED (the speed above which the summary warns)
     # stays inside it for the whole run (without gravity nothing brings it back: a 4.5 s
     # run stopped when two particles thrown off at 6 m/s left a 10 m margin)
-    speed = float(np.linalg.norm(case.ice.drift_velocity))
+    speed = float(np.linalg.norm(case.relative_drift))
     margin = max(float((hi - lo).max()), 10.0,
                  max(EJECTA_SPEED_FACTOR * speed, EJECTA_SPEED_FLOOR) * case.time.end)
     lo = lo - margin
@@ -125,9 +125,11 @@ def setup(case: CaseConfig, position: np.ndarray | None = None,
         # particle flung out by a blow-up (a 2 s run without it stopped at 1.64 s)
         lo[dim - 1] -= 0.5 * g * case.time.end ** 2
     drift = np.array(case.ice.drift_velocity, dtype=np.float64)
+    moving = np.array(case.structure.motion.velocity, dtype=np.float64)
     if dim == 2:
         drift = np.array([drift[0], drift[2], 0.0])
-    control = Control(drift_velocity=drift, ramp=case.time.ramp)
+        moving = np.array([moving[0], moving[2], 0.0])
+    control = Control(drift_velocity=drift, ramp=case.time.ramp, structure_velocity=moving)
     return Setup(case=case, dim=dim, centres=position,
                  boundary=np.ascontiguousarray(boundary, dtype=np.uint8), velocity=velocity,
                  structure=structure, material=mat, control=control, gravity=gravity,
@@ -241,7 +243,7 @@ def check_drive_band(case: CaseConfig, width: float) -> None:
     layers, dx = ice.boundary_layers, ice.spacing
     if layers == 0:
         return
-    travel = abs(ice.drift_velocity[0]) * max(case.time.end - 0.5 * case.time.ramp, 0.0)
+    travel = abs(case.relative_drift[0]) * max(case.time.end - 0.5 * case.time.ramp, 0.0)
     nx = max(1, round(ice.length / dx))
     free_x = (nx - layers) * dx
     if free_x <= 0.0 or travel - ice.gap >= free_x:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -110,9 +110,24 @@ def ramp_integral(t: float, ramp: float) -> float:
 @dataclass
 class Control:
     """Prescribed at time t: the velocity of the boundary band, the drift velocity reached
-    over a half-cosine ramp of ``ramp`` seconds (``time.ramp``; 0 = from the start)."""
+    over a half-cosine ramp of ``ramp`` seconds (``time.ramp``; 0 = from the start), and the
+    velocity of a structure moved by ``structure.motion``, reached over the same ramp."""
     drift_velocity: np.ndarray
     ramp: float = 0.0
+    structure_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+
+    @property
+    def relative_drift(self) -> np.ndarray:
+        """The ice's drift relative to the structure (m/s, (3,))."""
+        return self.drift_velocity - self.structure_velocity
+
+    def structure_velocity_at(self, t: float) -> np.ndarray:
+        """Prescribed velocity (m/s, (3,)) of a moving structure at time t."""
+        return self.structure_velocity * ramp_factor(t, self.ramp)
+
+    def structure_displacement(self, t: float) -> np.ndarray:
+        """How far (m, (3,)) a moving structure has gone by time t."""
+        return self.structure_velocity * ramp_integral(t, self.ramp)
 
     def band_velocity(self, t: float) -> np.ndarray:
         """Prescribed velocity (m/s, (3,)) of the band at time t."""

@@ -87,7 +87,7 @@ def mirror_rows(case: CaseConfig) -> int:
 def step_count(case: CaseConfig) -> int:
     mat = case.ice.material
     c = p_wave_speed(mat.youngs_modulus, mat.poisson_ratio, mat.density)
-    drift = sum(v * v for v in case.ice.drift_velocity) ** 0.5
+    drift = sum(v * v for v in case.relative_drift) ** 0.5
     h_dt = 0.5 * support_factor(kernel_code(case.method.kernel)) * case.smoothing_length
     steps = int(min(case.time.end / (case.time.cfl * h_dt / (c + drift)), 1e18)) + 1
     return min(steps, case.time.max_steps) if case.time.max_steps else steps

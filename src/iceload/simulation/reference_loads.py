@@ -65,7 +65,7 @@ def structure_width(case, structure=None) -> tuple[float, float]:
     from ..model.builder import ice_bottom
     geometry = getattr(structure, "geometry", None) or build_structure(case.structure)
     z0 = ice_bottom(case)
-    return loaded_width(geometry, z0, z0 + case.ice.thickness, case.ice.drift_velocity)
+    return loaded_width(geometry, z0, z0 + case.ice.thickness, case.relative_drift)
 
 
 def crushing_references(case, edition: str = ISO_EDITION, width: float | None = None) -> dict:

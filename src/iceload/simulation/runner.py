@@ -27,6 +27,7 @@ from ..motion.integrator import kinetic_energy, max_speed
 from ..references import ISO_EDITION
 from ..sph.formulations import make_formulation
 from ..sph.solver import sph_solver
+from .coupler import Coupler
 from .load_history import LoadHistory, contact_width, crushed_contact
 from .monitor import CHECK_EVERY, check_state, check_step
 from .reference_loads import (crushing_references, crushing_summary, sloping_references,
@@ -188,6 +189,7 @@ class _Loop:
     resumed_at: list = field(default_factory=list)   # t of each checkpoint resumed from
     max_speed: float = 0.0            # the largest particle speed of the run so far (m/s)
     max_speed_time: float = 0.0       # ... and when (s)
+    first_failure_time: float = -1.0  # the first output row with failed ice (s; -1: none yet)
 
 
 def build_solver(case: CaseConfig):
@@ -219,7 +221,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     if not (math.isfinite(dt_stable) and dt_stable > 0.0):
         raise CaseError(f"the stable time step at t = 0 is {dt_stable!r} s: the case's "
                         "stiffness, density or drift cannot be integrated")
-    solver.initialize(state, control, dt_stable)
+    coupler = Coupler(solver, structure, control)
+    coupler.initialize(state, dt_stable)
     account = EnergyAccount(model, state, solver)
 
     width = structure_width(case, structure)       # what every reference is computed for
@@ -316,7 +319,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             dt = dt_stable
             if t_end - state.t < dt:
                 dt = max(t_end - state.t, 1e-3 * dt_stable)
-            solver.step(state, control, dt)
+            coupler.step(state, dt)
             governor.tick()
             reaction = structure.reaction(state)
             loop.interval_sum += reaction * dt
@@ -330,6 +333,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                 fr = frame(loop.interval_sum / loop.interval_time, loop.interval_time)
                 pressure.panels(loop.interval_time, state.t)
                 check_state(model, state, fr.energy)
+                if loop.first_failure_time < 0.0 and solver.failed_fraction(state) > 0.0:
+                    loop.first_failure_time = state.t
                 for w in rows:
                     w.write(fr)
                 loop.last_row = fr.reaction.copy()
@@ -387,6 +392,8 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     summary["resumed_at"] = list(loop.resumed_at)
     summary["max_speed"] = loop.max_speed
     summary["time_of_max_speed"] = loop.max_speed_time
+    summary["first_failure_time"] = (loop.first_failure_time
+                                     if loop.first_failure_time >= 0.0 else None)
     # the count the run had, not the one asked for: Numba caps it at the machine's threads
     summary["threads_chosen"] = "auto" if threads is None else _thread_count(threads)
     if threads is not None and int(threads) != _thread_count(threads):
@@ -395,7 +402,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
         summary.update(governor.summary())
     summary.update(solver.summary(state))    # the method's own (FEM: elements, erosion, ...)
     summary["warnings"] = case.warnings() + _warnings(
-        summary, float(np.linalg.norm(case.ice.drift_velocity)))
+        summary, float(np.linalg.norm(case.relative_drift)))
     if status == "write_failed":     # the disk is full: the summary if it fits, no figures
         try:
             write_json(out / "summary.json", seal(summary, out))
@@ -491,8 +498,8 @@ def next_multiple(t: float, interval: float) -> float:
 
 def _drive_depth(case, control):
     """t -> how far (m) the drive has pushed the ice edge past its start into the structure:
-    the band's horizontal travel less the initial gap."""
-    v = control.drift_velocity
+    the horizontal travel of the band relative to the structure, less the initial gap."""
+    v = control.relative_drift
     speed = float(np.hypot(v[0], v[1]))
     return lambda t: speed * ramp_integral(t, control.ramp) - case.ice.gap
 

@@ -8,7 +8,6 @@ from ..errors import CaseError
 from ..neighbors.verlet import VerletSearch
 from ..motion.integrator import drift
 from ..motion.points import PointKinematics
-from ..structure.structure import record_structure_loads
 from .symmetry import MirrorPlane, mirror_band
 
 
@@ -112,7 +111,8 @@ class SPHSolver(PointKinematics):
         self.formulation.allocate(pts)
         if self.plane is not None:
             self.plane.bind_own(self.formulation)
-        self.formulation.internal_acceleration(pts, self.nlist, 0.0)
+        self.formulation.internal_acceleration(pts, self.nlist, 0.0,
+                                               self.formulation.skip_mask(pts))
         self._contact(state, dt)
 
     def _contact(self, state, dt):
@@ -124,14 +124,16 @@ class SPHSolver(PointKinematics):
         self._kick(state, vb, 0.5 * dt, True)
         drift(state.position, state.velocity, dt)
         pts = self._points(state)
+        # who leaves the sums this step (the failure mode's rule, failure.leaving_sums),
+        # taken once at the start of the step for the mirror plane and the formulation
+        skip = self.formulation.skip_mask(pts)
         if self.plane is not None:
-            self.plane.start_step(self.formulation.skip_mask(pts))
+            self.plane.start_step(skip)
         if getattr(self.formulation, "uses_current_neighbors", True):
             self.nlist = self.search.update(pts.position, self.nlist)
-        self.formulation.internal_acceleration(pts, self.nlist, dt)
+        self.formulation.internal_acceleration(pts, self.nlist, dt, skip)
         self.viscous_dissipation += dt * state.visc_power.sum()
         self._contact(state, dt)
-        record_structure_loads(self.structure, state, dt)
         self._kick(state, vb, 0.5 * dt, False)
         state.t += dt
         state.step += 1

@@ -212,7 +212,8 @@ class MirrorPlane:
         """Before the step's neighbour update and passes: real particles that crossed the
         plane reflected back, the completeness of the ghosts checked for the particles in the
         sums (``skip``: the formulation's mask of those out of them, at least N rows), the
-        ghosts moved."""
+        ghosts moved; a ``skip`` over the ghosts too gets their rows from their sources (a
+        ghost leaves the sums with its source: the mask is a function of the fields mirrored)."""
         crossed, nearest = _reflect_and_reach(self.state.position, self.state.velocity,
                                               self.is_source, skip, self.n)
         self.crossed += crossed
@@ -226,6 +227,8 @@ class MirrorPlane:
         self.ext.t = self.state.t
         self.ext.step = self.state.step
         self.mirror()
+        if skip.shape[0] > self.n:
+            _mirror_copy(skip.reshape(skip.shape[0], 1), self.source, self.n)
 
 
 def rows_mask(model, skip, out):

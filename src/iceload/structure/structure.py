@@ -1,16 +1,27 @@
-"""The structure during a run: geometry, signed-distance grid, motion and support reaction.
+"""The structure during a run: a body with its geometry, signed-distance grid, pose and
+support reaction, one class per structure model, registered by name (STRUCTURE_MODELS,
+the names of ``structure.model``).
 
-``RigidStructure`` is fixed: its support reaction is the sum of the contact forces (moments
-about the base point). ``BeamStructure`` carries the same surface on an elastic Timoshenko
-column (structure/beam.py) fixed at the base: the contact forces load the column, the surface
-moves with the column's axis at the waterline, and the support reaction is the column's base
-reaction, so the column's vibration appears in the load history.
+Every model owns a pose (geometry/pose.py: where its own frame is and how it moves), which is
+all the contact pass reads, and answers two calls of the coupler (simulation/coupler.py),
+which steps it beside the ice: ``place(control, t)`` puts it where a prescribed motion has it
+at time t, before the ice step; ``advance(state, dt)`` moves it under the contact forces of the
+step just taken.
+
+``RigidStructure`` is fixed, or moved at the prescribed velocity of ``structure.motion``; its
+support reaction is the sum of the contact forces (moments about the base point).
+``BeamStructure`` carries the same surface on an elastic Timoshenko column (structure/beam.py)
+clamped at the base: the contact forces load the column, the surface moves with the column's
+axis at the waterline, and the support reaction is the column's base reaction, so the
+column's vibration appears in the load history. ``OscillatorStructure`` carries it on one
+degree of freedom, a mass on a linear spring and damper moving along the drift.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..contact.loops import ANALYTIC, GRID, accumulate_faces, accumulate_panels, support_reaction
+from ..geometry.pose import identity_pose, set_axis_pose, to_world
 from ..geometry.sdf import build_sdf
 from ..geometry.shapes import waterline_segments
 
@@ -26,13 +37,22 @@ def whole_reaction(half: np.ndarray) -> np.ndarray:
 
 def record_structure_loads(structure, state, dt):
     """After the contact pass of a step: impulses per face and per panel (mesh structures),
-    then the structure's own step (a beam column moves). Shared by the SPH and FEM solvers."""
+    then the structure's own step under them (a beam column bends, an oscillator swings).
+    The coupler calls it after every ice step, whatever the method."""
     if structure.mesh is not None:
         accumulate_faces(state.contact_force, state.contact_face, dt, structure.face_impulse)
         accumulate_panels(state.contact_force, state.contact_point, state.contact_face,
                           structure.panel_origin, structure.panel_size, dt,
                           structure.panel_impulse)
     structure.advance(state, dt)
+
+
+def ice_load(structure, state) -> np.ndarray:
+    """(Fx, Fy, Fz, Mx, My, Mz): the ice's load on the structure, minus the sum of the contact
+    forces on the ice, moments about the base point; with a symmetry plane, the whole
+    structure's (whole_reaction)."""
+    r = support_reaction(state.contact_force, state.contact_point, structure.base_point)
+    return whole_reaction(r) if structure.symmetric else r
 
 
 class RigidStructure:
@@ -46,7 +66,7 @@ class RigidStructure:
         self.kind = ANALYTIC if geometry.analytic_cylinder else GRID
         self.radius = geometry.radius
         self.base_point = np.array([0.0, 0.0, case.structure.base_z])
-        self.motion = np.zeros(6)       # (ux, uy, rz, vx, vy, wz) of the axis at z = 0
+        self.pose = identity_pose()     # geometry/pose.py: where the structure's frame is
         self.symmetric = case.case.symmetry == "xz"
         mesh = geometry.merged()
         self.mesh = mesh
@@ -69,18 +89,32 @@ class RigidStructure:
         segs = [waterline_segments(m, z)[:, :, :2] for m in self.geometry.components]
         return np.concatenate(segs) if segs else np.zeros((0, 2, 2))
 
+    def world_vertices(self) -> np.ndarray:
+        """The surface mesh's vertices where the structure now is (m, (k, 3))."""
+        return to_world(self.pose, np.asarray(self.mesh.vertices))
+
+    def place(self, control, t: float) -> None:
+        """Where a prescribed motion has the structure at time t (the Control's): a rigid
+        structure translates at structure.motion.velocity, ramped in as the drift is."""
+        set_axis_pose(self.pose, control.structure_displacement(t), 0.0,
+                      control.structure_velocity_at(t), 0.0)
+
     def advance(self, state, dt) -> None:
         """Move the structure over dt under the current contact forces (rigid: nothing)."""
 
     def reaction(self, state) -> np.ndarray:
         """(Fx, Fy, Fz, Mx, My, Mz) on the structure, moments about the base point; with a
         symmetry plane, of the whole structure (whole_reaction)."""
-        r = support_reaction(state.contact_force, state.contact_point, self.base_point)
-        return whole_reaction(r) if self.symmetric else r
+        return ice_load(self, state)
 
     def summary(self) -> dict:
-        """The structure model's own summary.json fields (none for a rigid structure)."""
-        return {}
+        """The structure model's own summary.json fields: for a rigid structure moved at a
+        prescribed velocity, that velocity and how far it went (none for a fixed one)."""
+        velocity = self.case.structure.motion.velocity
+        if not any(velocity):
+            return {}
+        return {"motion": {"velocity_m_per_s": [float(v) for v in velocity],
+                           "displacement_m": [float(v) for v in self.pose[0:3]]}}
 
     def interval_face_pressure(self, interval: float) -> np.ndarray:
         """Mean normal contact pressure (Pa, compression positive) on each face over the last
@@ -106,6 +140,9 @@ class BeamStructure(RigidStructure):
         self._nodal = np.zeros((self.column.n_nodes, 6))
         self.peak_offset = 0.0          # largest horizontal displacement of the axis at z = 0
 
+    def place(self, control, t: float) -> None:
+        """Nothing: the column's base is clamped where it stands (its pose is its bending)."""
+
     def stable_dt(self) -> float:
         return self.column.stable_dt()
 
@@ -124,7 +161,7 @@ class BeamStructure(RigidStructure):
         self.column.step(self.beam_state, loads, dt)
         ux, uy, rz = self.column.lateral_offset(self.beam_state, 0.0)
         vx, vy, wz = self.column.lateral_velocity(self.beam_state, 0.0)
-        self.motion[:] = (ux, uy, rz, vx, vy, wz)
+        set_axis_pose(self.pose, (ux, uy, 0.0), rz, (vx, vy, 0.0), wz)
         self.peak_offset = max(self.peak_offset, float(np.hypot(ux, uy)))
 
     def reaction(self, state) -> np.ndarray:
@@ -147,6 +184,88 @@ class BeamStructure(RigidStructure):
                            "peak_waterline_displacement_m": self.peak_offset}}
 
 
+class OscillatorStructure(RigidStructure):
+    """The whole structure, rigid, on one degree of freedom: a mass m on a linear spring k
+    and a viscous damper c at the waterline, moving along the unit vector e of the ice's
+    drift relative to the structure (x where the ice is still),
+
+        m x'' + c x' + k x = e . F_ice,   k = m (2 pi f)^2,  c = 2 zeta sqrt(k m),
+
+    F_ice the ice's load on the structure (the contact forces; with a symmetry plane, the
+    whole structure's). Central differences with the damping centred, as the beam column's
+    (structure/beam.py): (m + c dt/2) v[n+1/2] = (m - c dt/2) v[n-1/2] + dt (F[n] - k x[n]),
+    x[n+1] = x[n] + dt v[n+1/2]; its frequency error is (omega dt)^2 / 24, below 1e-6 at any
+    step the ice allows. The support reaction is what the spring and the damper pass to the
+    foundation, (k x + c v) e at the waterline, moments about the base point: at rest under a
+    steady load it equals the load, and while the structure swings it is what the
+    foundation carries (the ice's load on the structure is summary's and loads' other
+    figure)."""
+    model_name = "oscillator"
+
+    def __init__(self, case, geometry, sdf, dim):
+        super().__init__(case, geometry, sdf, dim)
+        osc = case.structure.oscillator
+        self.mass = osc.mass
+        self.frequency = osc.frequency
+        self.damping_ratio = osc.damping_ratio
+        omega = 2.0 * np.pi * osc.frequency
+        self.stiffness = osc.mass * omega ** 2
+        self.damping = 2.0 * osc.damping_ratio * np.sqrt(self.stiffness * osc.mass)
+        drift = np.asarray(case.relative_drift, dtype=float)
+        speed = float(np.linalg.norm(drift))
+        self.direction = drift / speed if speed > 0.0 else np.array([1.0, 0.0, 0.0])
+        self.displacement = 0.0          # x (m) along the direction
+        self.velocity = 0.0              # x' (m/s), at the half step
+        self.peak_displacement = 0.0
+        self.peak_velocity = 0.0
+
+    def place(self, control, t: float) -> None:
+        """Nothing: the oscillator's base stands still (its pose is its swing)."""
+
+    def stable_dt(self) -> float:
+        """0.9 of the explicit limit 2 / omega (never the binding one beside the ice's)."""
+        return 0.9 * 2.0 / (2.0 * np.pi * self.frequency)
+
+    def start(self, displacement: float, velocity: float = 0.0) -> None:
+        """Set the oscillator's state (m, m/s), e.g. the free-decay check's initial offset."""
+        self.displacement, self.velocity = float(displacement), float(velocity)
+        self._update_pose()
+
+    def advance(self, state, dt) -> None:
+        force = float(self.direction @ ice_load(self, state)[:3])
+        m, c, k = self.mass, self.damping, self.stiffness
+        self.velocity = ((m - 0.5 * c * dt) * self.velocity
+                         + dt * (force - k * self.displacement)) / (m + 0.5 * c * dt)
+        self.displacement += dt * self.velocity
+        self._update_pose()
+        self.peak_displacement = max(self.peak_displacement, abs(self.displacement))
+        self.peak_velocity = max(self.peak_velocity, abs(self.velocity))
+
+    def _update_pose(self) -> None:
+        set_axis_pose(self.pose, self.displacement * self.direction, 0.0,
+                      self.velocity * self.direction, 0.0)
+
+    def reaction(self, state) -> np.ndarray:
+        """The foundation's load: (k x + c v) e at the waterline, moments about the base."""
+        f = (self.stiffness * self.displacement + self.damping * self.velocity) * self.direction
+        r = -self.base_point            # from the base point to the waterline on the axis
+        return np.concatenate([f, np.cross(r, f)])
+
+    def summary(self) -> dict:
+        """The oscillator: its parameters, its direction and its largest excursion."""
+        return {"oscillator": {"mass_kg": self.mass, "frequency_hz": self.frequency,
+                               "damping_ratio": self.damping_ratio,
+                               "stiffness_n_per_m": self.stiffness,
+                               "direction": [float(v) for v in self.direction],
+                               "peak_displacement_m": self.peak_displacement,
+                               "peak_velocity_m_per_s": self.peak_velocity}}
+
+
+# the structure models by the name of structure.model (config/schema.StructureModel)
+STRUCTURE_MODELS = {"rigid": RigidStructure, "beam": BeamStructure,
+                    "oscillator": OscillatorStructure}
+
+
 def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
     """SDF grid over the region the ice can reach and the column model (rigid or beam).
 
@@ -158,7 +277,7 @@ def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
     dx = case.ice.spacing
     band = max(2.0 * case.smoothing_length, 4.0 * dx)
     margin = band + 2.0 * dx
-    sweep = np.asarray(case.ice.drift_velocity, dtype=float) * case.time.end
+    sweep = np.asarray(case.relative_drift, dtype=float) * case.time.end
     lo = np.array(ice_lo, dtype=float) + np.minimum(sweep, 0.0) - margin
     hi = np.array(ice_hi, dtype=float) + np.maximum(sweep, 0.0) + margin
     # the ice can ride up and down the structure: give the grid room above and below
@@ -172,8 +291,7 @@ def build_structure_model(case, geometry, ice_lo, ice_hi, dim):
     # the exact column's distance is analytic: its grid holds the face map alone
     sdf = build_sdf(geometry.components, lo, hi, case.contact.sdf_resolution * dx, band,
                     face_only=geometry.analytic_cylinder)
-    cls = BeamStructure if case.structure.model.value == "beam" else RigidStructure
-    return cls(case, geometry, sdf, dim)
+    return STRUCTURE_MODELS[case.structure.model.value](case, geometry, sdf, dim)
 
 
 class Wall2D:
@@ -185,7 +303,7 @@ class Wall2D:
         self.radius = 0.5 * case.structure.diameter
         self.dim = 2
         self.base_point = np.array([0.0, 0.0, case.structure.base_z])
-        self.motion = np.zeros(6)
+        self.pose = identity_pose()
         self.sdf = None
         self.mesh = None
 
@@ -195,6 +313,8 @@ class Wall2D:
 
     def stable_dt(self):
         return np.inf
+
+    place = RigidStructure.place
 
     def advance(self, state, dt):
         pass

@@ -6,9 +6,13 @@ The protocol (see symmetric.py, the reference implementation):
 - ``__init__(model)``; ``name``; ``passes`` (names, in order); ``fields``;
 - ``allocate(state)``: set ``state.own`` to a dataclass of the formulation's own evolving
   per-particle arrays, or leave it None (called once by the solver before the first step);
-- ``skip_mask(state)``: particles out of the SPH sums;
+- ``skip_mask(state)``: particles out of the SPH sums (the failure mode's rule,
+  constitutive/failure.leaving_sums, and any of the formulation's own, such as TL's cut
+  particles);
 - ``stable_dt(state, cfl, vmax)``;
-- ``internal_acceleration(state, nlist, dt)``: advance stress, density and failure over dt
+- ``internal_acceleration(state, nlist, dt, skip=None)``: with ``skip`` the step's skip
+  mask, which the solver takes once at the start of the step (None: take it yourself);
+  advance stress, density and failure over dt
   and fill ``state.acceleration`` (internal forces / mass), ``state.visc_power`` (W,
   dissipation of viscosity and stabilisation), and accumulate ``state.stress_work`` and
   ``state.plastic_work`` (J).

@@ -41,8 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...constitutive.crushed import rubble
-from ...constitutive.failure import CRUSHED, REMOVE
+from ...constitutive.failure import leaving_sums
 from ...records import Moments, Pairs, Particles, Stabilization
 from ..mls_loops import (MB_WIDTH, mls_deformation_pass, mls_density_pass, mls_force_pass,
                          mls_stabilization_pass)
@@ -84,8 +83,7 @@ class MLSFormulation:
         self.tau = model.dt_length / mat.sound_speed
         # c E tau, the factor of eta_ij (physics/mls.stabilization_eta)
         self.stab_coef = self.stabilization * self.youngs_modulus * self.tau
-        self._no_skip = np.zeros(model.num_particles, dtype=np.uint8)
-        self._rubble = np.zeros(model.num_particles, dtype=np.uint8)
+        self._skip = np.zeros(model.num_particles, dtype=np.uint8)
         self._rows = np.zeros(model.num_particles, dtype=np.uint8)   # sph/symmetry.rows_mask
         self.support = SupportList(model.num_particles, model.sph.support, model.sph.h,
                                    positive=False)
@@ -102,22 +100,19 @@ class MLSFormulation:
     def skip_mask(self, state) -> np.ndarray:
         """Particles that left the SPH sums (failed, in the 'remove' mode; loose rubble in
         the 'crushed' mode)."""
-        if self.model.failed_mode == CRUSHED:
-            rubble(state.failed, state.crush, self._rubble)
-            return self._rubble
-        return state.failed if self.model.failed_mode == REMOVE else self._no_skip
+        return leaving_sums(self.model.failed_mode, state.failed, state.crush, self._skip)
 
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
         return cfl * self.model.dt_length / (self.model.material.sound_speed + vmax)
 
-    def internal_acceleration(self, state, nlist, dt: float) -> None:
+    def internal_acceleration(self, state, nlist, dt: float, skip=None) -> None:
         m = self.model
         ex = state.own
         if not isinstance(ex, MLSFields):
             self.allocate(state)
             ex = state.own
+        np.copyto(ex.skip, self.skip_mask(state) if skip is None else skip)
         skip = ex.skip
-        np.copyto(skip, self.skip_mask(state))
         vol0 = ex.volume0
         np.divide(m.mass, state.density, out=vol0)
         minv = ex.minv

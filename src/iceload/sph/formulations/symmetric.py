@@ -19,8 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...constitutive.failure import CRUSHED, REMOVE
-from ...constitutive.crushed import rubble
+from ...constitutive.failure import CRUSHED, leaving_sums
 from ...records import ArtificialStress, Gradients, Pairs, Particles, Rates, Stabilization
 from ..loops import (SB_WIDTH, artificial_stress_pass, corrected_stress_pass,
                      deformation_stress_pass, momentum_pass, stabilization_pass)
@@ -66,18 +65,15 @@ class SymmetricRenormalized:
         """Particles that left the SPH sums (failed, in the 'remove' mode; loose rubble in the
         'crushed' mode): a snapshot taken at the start of the step, so that a particle failing
         during the pass leaves the sums from the next step whatever the thread order."""
-        if self.model.failed_mode == REMOVE:
-            self._skip[:] = state.failed
-        elif self.model.failed_mode == CRUSHED:
-            rubble(state.failed, state.crush, self._skip)
-        return self._skip
+        return leaving_sums(self.model.failed_mode, state.failed, state.crush, self._skip)
 
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
         return cfl * self.model.dt_length / (self.model.material.sound_speed + vmax)
 
-    def internal_acceleration(self, state, nlist, dt: float) -> None:
+    def internal_acceleration(self, state, nlist, dt: float, skip=None) -> None:
         m = self.model
-        skip = self.skip_mask(state)
+        if skip is None:              # the solver computes it once per step and passes it
+            skip = self.skip_mask(state)
         if m.sph.artificial_stress > 0.0:
             artificial_stress_pass(state.stress, state.density, m.sph.artificial_stress,
                                    state.art_stress)

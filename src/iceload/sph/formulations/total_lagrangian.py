@@ -87,8 +87,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...constitutive.crushed import rubble
-from ...constitutive.failure import CRUSHED, REMOVE
+from ...constitutive.failure import leaving_sums
 from ...neighbors.verlet import VerletSearch
 from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOut
 from ..physics.total_lagrangian import youngs_modulus
@@ -142,7 +141,6 @@ class TotalLagrangian:
                                              model.material.shear_modulus)
         n = model.num_particles
         self._skip = np.zeros(n, dtype=np.uint8)
-        self._rubble = np.zeros(n, dtype=np.uint8)
         self._rows = np.zeros(n, dtype=np.uint8)   # rows_mask's (sph/symmetry.py)
         self._hg_power = np.zeros(n)
         self._nb = np.zeros((n, NB_WIDTH))          # tl_pack_pass's neighbour records
@@ -157,15 +155,9 @@ class TotalLagrangian:
     def skip_mask(self, state) -> np.ndarray:
         """Particles out of the sums (a snapshot, not aliased to state arrays): cut ones,
         failed ones in the 'remove' mode and loose rubble in the 'crushed' mode."""
+        leaving_sums(self.model.failed_mode, state.failed, state.crush, self._skip)
         if isinstance(state.own, TLFields):
-            self._skip[:] = state.own.cut
-        else:
-            self._skip[:] = 0
-        if self.model.failed_mode == REMOVE:
-            np.bitwise_or(self._skip, state.failed, out=self._skip)
-        elif self.model.failed_mode == CRUSHED:
-            rubble(state.failed, state.crush, self._rubble)
-            np.bitwise_or(self._skip, self._rubble, out=self._skip)
+            np.bitwise_or(self._skip, state.own.cut, out=self._skip)
         return self._skip
 
     def stable_dt(self, state, cfl: float, vmax: float) -> float:
@@ -175,13 +167,14 @@ class TotalLagrangian:
     def num_bonds(self) -> int:
         return self.bonds.num_pairs
 
-    def internal_acceleration(self, state, nlist, dt: float) -> None:
+    def internal_acceleration(self, state, nlist, dt: float, skip=None) -> None:
         """Advance F, stress, density and failure over dt and fill the internal acceleration
         (``nlist`` is ignored: the reference bonds are used)."""
         m = self.model
         self.allocate(state)
         ex = state.own
-        skip = self.skip_mask(state)
+        if skip is None:              # the solver computes it once per step and passes it
+            skip = self.skip_mask(state)
         rows = rows_mask(m, skip, self._rows)
         if self.reference_update > 0.0 and tl_max_strain(
                 ex.deformation_gradient, rows, self._strain) > self.reference_update:

@@ -1,0 +1,38 @@
+"""The coupler: the ice and the structure stepped side by side, by the runner.
+
+One step of the coupled system, from t to t + dt:
+
+1. ``structure.place(control, t + dt)``: a prescribed motion puts the structure where it is
+   at the end of the step, so the contact pass of the ice step meets it there;
+2. ``solver.step(state, control, dt)``: the ice (any method) kicks, drifts, forms its
+   internal forces and its contact forces against the structure's pose;
+3. the structure's loads (per face and per panel on a mesh) and its own step under those
+   contact forces (``structure.advance``: a beam column bends, an oscillator swings), which
+   moves its pose for the next step.
+
+The ice solvers know the structure only through its pose and its stable step; the structure
+knows the ice only through the contact forces. A new structure model (a floater, a ship's
+bow on a prescribed path) is one class in structure/structure.py.
+"""
+from __future__ import annotations
+
+from ..structure.structure import record_structure_loads
+
+
+class Coupler:
+    """Steps a solver and its structure together (see the module's text)."""
+
+    def __init__(self, solver, structure, control):
+        self.solver = solver
+        self.structure = structure
+        self.control = control
+
+    def initialize(self, state, dt: float) -> None:
+        """The structure where it is at the state's time, then the solver's forces at it."""
+        self.structure.place(self.control, state.t)
+        self.solver.initialize(state, self.control, dt)
+
+    def step(self, state, dt: float) -> None:
+        self.structure.place(self.control, state.t + dt)
+        self.solver.step(state, self.control, dt)
+        record_structure_loads(self.structure, state, dt)
