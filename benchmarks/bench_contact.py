@@ -70,7 +70,7 @@ def measure(name, args):
     x = np.ascontiguousarray(x[keep])
     v = np.ascontiguousarray(state.velocity[keep])
     d = signed_distances(structure, x)
-    contact = d < model.contact_distance
+    contact = d < model.contact.distance
     grid = in_grid_box(structure, x) & ~contact
     outside = ~contact & ~grid
     dt = make_formulation("symmetric", model).stable_dt(state, case.time.cfl, 1.5)

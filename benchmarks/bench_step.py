@@ -85,7 +85,7 @@ def grid_contact(model, state, dt):
 
     def run():
         contact_pass(x, state.velocity, model.mass, ignore, surface_record(structure, grid),
-                     Penalty(model.contact_stiffness, 0.1, 0.01, 0.01, model.contact_distance),
+                     Penalty(model.contact.stiffness, 0.1, 0.01, 0.01, model.contact.distance),
                      dt, ContactOut(force, point, face))
     return run
 

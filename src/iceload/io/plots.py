@@ -77,10 +77,12 @@ def plot_loads(loads: dict, path: Path, title: str, references: dict | None = No
 
 
 def plot_displacement(model, state, path: Path, title: str, outline=None, drift=None,
-                      crushed=None):
+                      crushed=None, column_radius: float = 1.0, column_centre=(0.0, 0.0)):
     """Plan view at the end: (left) the displacement relative to the drive's rigid drift
     ``drift`` (3,), which shows how the ice deformed; (right) where it failed (crushed ice in
-    the crushed mode) over the intact ice."""
+    the crushed mode) over the intact ice. The structure: its waterline ``outline``
+    (segments, where it now is), else a column of ``column_radius`` at ``column_centre``
+    (in 2D, the wall at x = centre - radius)."""
     x = state.position
     rel = state.position - model.position0
     if drift is not None:
@@ -118,10 +120,11 @@ def plot_displacement(model, state, path: Path, title: str, outline=None, drift=
                 ax.add_collection(LineCollection(outline, colors="0.1", linewidths=1.5,
                                                  zorder=3))
             else:
-                ax.add_patch(plt.Circle((0, 0), model.column_radius, color="0.4", zorder=3))
+                ax.add_patch(plt.Circle(tuple(column_centre), column_radius, color="0.4",
+                                        zorder=3))
             ax.set_aspect("equal")
         else:
-            ax.axvline(-model.column_radius, color="0.4", lw=3)
+            ax.axvline(column_centre[0] - column_radius, color="0.4", lw=3)
         ax.set_xlabel("x (m)")
     axes[0].set_ylabel("y (m)" if model.dim == 3 else "height (m)")
     fig.suptitle(title)

@@ -16,7 +16,7 @@ from ..geometry.shapes import build_structure, front_x
 from ..structure.structure import build_structure_model
 from ..sph.kernels import kernel_code, kernel_w, support_factor
 from ..constitutive.materials import IceMaterial
-from .model import Control, Model, SPHSettings, State
+from .model import ContactLaw, Control, Model, SPHSettings, State, Surroundings
 
 
 def ice_bottom(case: CaseConfig) -> float:
@@ -162,17 +162,14 @@ def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.
         material=s.material, material_table=s.material.pack(),
         failed_mode=failed_mode_code(case.method.failed_particles),
         failed_contact=case.method.failed_contact,
-        gravity=s.gravity, water=case.environment.water,
-        water_density=case.environment.water_density,
-        column_radius=0.5 * case.structure.diameter,
-        base_point=np.array([0.0, 0.0, case.structure.base_z]),
-        contact_stiffness=penalty_stiffness(case.contact.penalty_scale,
-                                            case.ice.material.youngs_modulus, dx)
-        * (1.0 if dim == 3 else 1.0 / dx),
-        contact_damping=case.contact.damping,
-        contact_distance=contact_distance,
-        friction=case.structure.friction,
-        static_friction=case.static_friction,
+        contact=ContactLaw(
+            stiffness=penalty_stiffness(case.contact.penalty_scale,
+                                        case.ice.material.youngs_modulus, dx)
+            * (1.0 if dim == 3 else 1.0 / dx),
+            damping=case.contact.damping, distance=contact_distance,
+            friction=case.structure.friction, static_friction=case.static_friction),
+        surroundings=Surroundings(gravity=s.gravity, water=case.environment.water,
+                                  water_density=case.environment.water_density),
         viscosity_alpha=case.method.viscosity_alpha,
         viscosity_beta=case.method.viscosity_beta,
         bounds=s.bounds,

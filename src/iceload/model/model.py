@@ -31,7 +31,35 @@ class SPHSettings:
 
 
 @dataclass(frozen=True)
+class ContactLaw:
+    """The ice-structure contact law (``[contact]``, ``structure.friction``): a penalty
+    spring per point with damping and Coulomb friction (contact/penalty.py)."""
+    stiffness: float             # N/m
+    damping: float               # fraction of critical
+    distance: float              # m, the contact sphere's radius
+    friction: float              # dynamic Coulomb coefficient
+    static_friction: float
+
+    @cached_property
+    def record(self) -> Penalty:
+        return Penalty(self.stiffness, self.damping, self.static_friction, self.friction,
+                       self.distance)
+
+
+@dataclass(frozen=True)
+class Surroundings:
+    """What surrounds the ice (``[environment]``): gravity and the water it floats in."""
+    gravity: np.ndarray          # (3,) m/s^2
+    water: bool
+    water_density: float         # kg/m^3
+
+
+@dataclass(frozen=True)
 class Model:
+    """What does not change during a run, by owner: the points (positions, masses, drive
+    flags), the ice's material and what failed ice becomes, the contact law, the
+    surroundings, the viscosity and (SPH) the kernel. The structure's facts are the
+    structure's (structure/structure.py), not the Model's."""
     dim: int
     dt_length: float             # length in the CFL rule: SPH support / 2, FEM the spacing
     spacing: float               # m
@@ -41,18 +69,10 @@ class Model:
     boundary: np.ndarray         # (N,) uint8: velocity prescribed
     material: IceMaterial
     material_table: np.ndarray   # packed IceMaterial
-    failed_mode: int             # constitutive.failure code
+    failed_mode: int             # the failure mode's code (iceload/failure_modes.py)
     failed_contact: bool
-    gravity: np.ndarray          # (3,) m/s^2
-    water: bool
-    water_density: float
-    column_radius: float
-    base_point: np.ndarray       # (3,) moments about this point
-    contact_stiffness: float     # N/m
-    contact_damping: float       # fraction of critical
-    contact_distance: float      # m
-    friction: float              # dynamic Coulomb coefficient
-    static_friction: float
+    contact: ContactLaw
+    surroundings: Surroundings
     viscosity_alpha: float       # SPH: Monaghan's alpha; FEM: the bulk viscosity's Q2
     viscosity_beta: float        # SPH: Monaghan's beta; FEM: the bulk viscosity's Q1
     bounds: np.ndarray           # (2, 3) box outside which a particle has escaped
@@ -76,14 +96,14 @@ class Model:
     def viscosity_record(self) -> Viscosity:
         return Viscosity(self.viscosity_alpha, self.viscosity_beta)
 
-    @cached_property
+    @property
     def penalty_record(self) -> Penalty:
-        return Penalty(self.contact_stiffness, self.contact_damping, self.static_friction,
-                       self.friction, self.contact_distance)
+        return self.contact.record
 
     @cached_property
     def environment_record(self) -> Environment:
-        return Environment(self.gravity, self.water, self.water_density,
+        env = self.surroundings
+        return Environment(env.gravity, env.water, env.water_density,
                            self.spacing ** self.dim, self.spacing)
 
 

@@ -416,9 +416,13 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     plot_loads(loads, out / "loads.png", title, references, history.series(), figures,
                f"ISO 19906:{ISO_EDITION}")
     outline = structure.waterline_outline()
+    centre = structure.pose[0:2]            # where the structure now is (geometry/pose.py)
+    if outline is not None:
+        outline = outline + centre
     plot_displacement(model, state, out / "displacement.png",
                       f"{title}\nat t = {state.t:.3f} s", outline,
-                      control.drive_displacement(state.t), solver.crushed_points(state))
+                      control.drive_displacement(state.t), solver.crushed_points(state),
+                      structure.radius, centre)
     if status == "blown_up":
         raise SimulationBlowup(message)
     if status == "symmetry_lost":
