@@ -25,7 +25,7 @@ from iceload.simulation.runner import run_case
 SMALL = {"ice.spacing": 0.25, "time.end": 0.03, "time.ramp": 0.0,
          "time.checkpoint_interval": 0.01, "time.snapshot_interval": 0.01,
          "time.output_interval": 5e-4}
-ROW_FILES = ("loads.csv", "energy.csv", "local_pressure.csv")
+ROW_FILES = ("loads.csv", "energy.csv", "local_pressure.csv", "structure.csv")
 # what may differ between a resumed and a straight run: timings and the seals over them
 VARYING = {"wall_time_s", "particle_steps_per_s", "outputs_sha256", "summary_sha256",
            "resumed_at", "threads_chosen", "threads_requested", "threads_at_end",

@@ -141,3 +141,20 @@ def test_a_column_pushed_through_still_ice_meets_the_load_of_ice_drifting_onto_i
     travel = moving.summary["motion"]["displacement_m"]
     assert travel[0] == pytest.approx(-1.5 * (0.12 - 0.5 * 0.02), rel=1e-6)
     assert travel[1] == 0.0 and travel[2] == 0.0
+
+
+def test_structure_csv_follows_the_prescribed_motion(moving_and_drifting):
+    """structure.csv of the moving column: after the ramp it moves at -1.5 m/s with no
+    acceleration, its displacement -1.5 (t - ramp / 2); the ice's load on a rigid structure
+    is its support reaction (loads.csv). A fixed rigid structure writes no structure.csv."""
+    from iceload.io.csv import read_csv
+    drifting, moving = moving_and_drifting
+    assert not (drifting.out_dir / "structure.csv").exists()
+    s = read_csv(moving.out_dir / "structure.csv")
+    t = s["time"]
+    after = t > 0.03
+    assert s["vx"][after] == pytest.approx(-1.5, rel=1e-7)      # the CSV keeps 9 digits
+    assert np.abs(s["ax"][after]).max() < 1e-6
+    assert s["ux"][after] == pytest.approx(-1.5 * (t[after] - 0.01), rel=1e-7)
+    assert np.abs(s["uy"]).max() == 0.0 and np.abs(s["vz"]).max() == 0.0
+    assert s["ice_Fx"] == pytest.approx(moving.loads["Fx"], rel=1e-7, abs=1e-3)

@@ -16,6 +16,7 @@ class Frame:
     reaction: np.ndarray       # (6,) Fx Fy Fz Mx My Mz, interval mean
     energy: dict
     face_pressure: np.ndarray | None = None   # (faces,) Pa, interval mean
+    structure_row: dict | None = None         # structure.csv's values (structure.kinematics)
 
 
 class Writer(Protocol):

@@ -92,6 +92,27 @@ class LoadsWriter(RowWriter):
         self.row([frame.t, *frame.reaction])
 
 
+# structure.csv: where the structure is and how it moves at the row's time (its pose at the
+# waterline: the translation, the twist about the vertical axis, their rates, the
+# translation's acceleration), then the ice's load on it over the row's interval (the mean, as
+# loads.csv's), which loads.csv's support reaction differs from by the structure's own
+# inertia, spring and damping; an elastic column adds its top's displacement and velocity
+# (the structure model's extra_columns)
+STRUCTURE_COLUMNS = ("time", "ux", "uy", "uz", "rz", "vx", "vy", "vz", "wz", "ax", "ay", "az",
+                     "ice_Fx", "ice_Fy", "ice_Fz", "ice_Mx", "ice_My", "ice_Mz")
+
+
+class StructureWriter(RowWriter):
+    """structure.csv in s, m, rad, m/s, rad/s, m/s^2, N, N m (STRUCTURE_COLUMNS)."""
+
+    def __init__(self, out_dir, extra_columns=()):
+        super().__init__(Path(out_dir) / "structure.csv", STRUCTURE_COLUMNS + tuple(extra_columns))
+
+    def write(self, frame):
+        row = frame.structure_row
+        self.row([frame.t] + [row[k] for k in self.columns[1:]])
+
+
 class EnergyWriter(RowWriter):
     """energy.csv in J."""
 

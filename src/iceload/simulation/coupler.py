@@ -16,6 +16,8 @@ bow on a prescribed path) is one class in structure/structure.py.
 """
 from __future__ import annotations
 
+import numpy as np
+
 from ..structure.structure import record_structure_loads
 
 
@@ -33,6 +35,11 @@ class Coupler:
         self.solver.initialize(state, self.control, dt)
 
     def step(self, state, dt: float) -> None:
-        self.structure.place(self.control, state.t + dt)
+        s = self.structure
+        before = s.pose[12:15].copy()        # the frame's velocity (geometry/pose.py)
+        s.place(self.control, state.t + dt)
         self.solver.step(state, self.control, dt)
-        record_structure_loads(self.structure, state, dt)
+        record_structure_loads(s, state, dt)
+        # the acceleration structure.csv reports: the velocity's change over the step
+        np.subtract(s.pose[12:15], before, out=s.acceleration)
+        s.acceleration /= dt

@@ -20,7 +20,8 @@ from ..errors import CaseError
 LOCK_FILE = ".iceload.lock"
 # what a run writes (removed from a reused folder before a new run, so that no frame or row
 # of the previous run is left beside the new one)
-RUN_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv", "summary.json",
+RUN_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv", "structure.csv",
+               "summary.json",
                "checkpoint.h5", "checkpoint.h5.tmp",
                "loads.png", "displacement.png", "particles.pvd", "particles.pvd.tmp")
 RUN_FRAMES = ("particles_*.vtu", "structure_*.vtp")
@@ -134,7 +135,7 @@ def _finite_or_none(obj):
     return obj
 
 
-SEALED_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv")
+SEALED_OUTPUTS = ("case.toml", "loads.csv", "energy.csv", "local_pressure.csv", "structure.csv")
 
 
 def _sha256(path: Path) -> str:

@@ -18,7 +18,7 @@ from ..config.schema import CaseConfig
 from ..errors import (CaseError, OutputWriteFailed, RunInterrupted, SimulationBlowup,
                       SymmetryLost)
 from ..io.base import Frame
-from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, read_csv
+from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, StructureWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
 from ..io.vtk import VTKWriter
 from ..model.builder import EJECTA_SPEED_FACTOR, EJECTA_SPEED_FLOOR, build
@@ -190,6 +190,7 @@ class _Loop:
     max_speed: float = 0.0            # the largest particle speed of the run so far (m/s)
     max_speed_time: float = 0.0       # ... and when (s)
     first_failure_time: float = -1.0  # the first output row with failed ice (s; -1: none yet)
+    ice_sum: np.ndarray = field(default_factory=lambda: np.zeros(6))   # structure.csv's
 
 
 def build_solver(case: CaseConfig):
@@ -233,10 +234,14 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
     vtk_w = VTKWriter(out, structure, solver.vtk_cells) if case.time.snapshot_interval > 0 else None
     # the outputs and their cadences: rows every time.output_interval, frames every
     # time.snapshot_interval (at a row time); the local-pressure rows go with the panels
-    rows = [loads_w, energy_w]
+    # structure.csv where the structure moves: its motion and the ice's load on it
+    structure_w = StructureWriter(out, structure.extra_columns) if structure.moves else None
+    rows = [loads_w, energy_w] + ([structure_w] if structure_w is not None else [])
     frames = [vtk_w] if vtk_w is not None else []
     writers = rows + frames
     row_writers = {"loads.csv": loads_w, "energy.csv": energy_w}
+    if structure_w is not None:
+        row_writers["structure.csv"] = structure_w
     if pressure.writer is not None:
         row_writers["local_pressure.csv"] = pressure.writer
 
@@ -257,7 +262,13 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
 
     def frame(reaction, interval=0.0):
         faces = pressure.faces(interval)
-        return Frame(state.t, state.step, model, state, reaction, account(state), faces)
+        row = None
+        if structure_w is not None:
+            ice = loop.ice_sum / interval if interval > 0.0 else np.zeros(6)
+            row = {**structure.kinematics(),
+                   **dict(zip(("ice_Fx", "ice_Fy", "ice_Fz", "ice_Mx", "ice_My", "ice_Mz"),
+                              ice))}
+        return Frame(state.t, state.step, model, state, reaction, account(state), faces, row)
 
     def save_checkpoint(reason):
         meta = {"t": state.t, "step": state.step, "reason": reason,
@@ -323,6 +334,9 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
             governor.tick()
             reaction = structure.reaction(state)
             loop.interval_sum += reaction * dt
+            if structure_w is not None:       # what drives a compliant or moving structure
+                loop.ice_sum += (reaction if structure.model_name == "rigid"
+                                 else structure.ice_load(state)) * dt
             loop.interval_time += dt
             cfx, cfy, vz = crushed_contact(state.contact_force, solver.crushed_points(state),
                                            model.boundary, state.velocity, vertical)
@@ -339,6 +353,7 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                     w.write(fr)
                 loop.last_row = fr.reaction.copy()
                 loop.interval_sum[:] = 0.0
+                loop.ice_sum[:] = 0.0
                 loop.interval_time = 0.0
                 loop.next_out = next_multiple(state.t + 1e-9 * out_dt, out_dt)
                 if frames and state.t >= loop.next_snap - 1e-9 * out_dt:

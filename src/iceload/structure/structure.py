@@ -67,6 +67,7 @@ class RigidStructure:
         self.radius = geometry.radius
         self.base_point = np.array([0.0, 0.0, case.structure.base_z])
         self.pose = identity_pose()     # geometry/pose.py: where the structure's frame is
+        self.acceleration = np.zeros(3)  # of the frame's origin (the coupler's difference)
         self.symmetric = case.case.symmetry == "xz"
         mesh = geometry.merged()
         self.mesh = mesh
@@ -89,6 +90,24 @@ class RigidStructure:
         segs = [waterline_segments(m, z)[:, :, :2] for m in self.geometry.components]
         return np.concatenate(segs) if segs else np.zeros((0, 2, 2))
 
+    # structure.csv (io/csv.STRUCTURE_COLUMNS): written where the structure moves
+    extra_columns = ()
+
+    @property
+    def moves(self) -> bool:
+        """Whether the structure can move (structure.csv is written): an elastic or
+        oscillating model, or a prescribed motion."""
+        return self.model_name != "rigid" or any(self.case.structure.motion.velocity)
+
+    def kinematics(self) -> dict:
+        """structure.csv's motion values at this moment: the pose's translation, twist
+        about z (from its rotation), their rates, the translation's acceleration."""
+        p = self.pose
+        return {"ux": p[0], "uy": p[1], "uz": p[2], "rz": float(np.arctan2(p[6], p[3])),
+                "vx": p[12], "vy": p[13], "vz": p[14], "wz": p[17],
+                "ax": self.acceleration[0], "ay": self.acceleration[1],
+                "az": self.acceleration[2]}
+
     def world_vertices(self) -> np.ndarray:
         """The surface mesh's vertices where the structure now is (m, (k, 3))."""
         return to_world(self.pose, np.asarray(self.mesh.vertices))
@@ -105,6 +124,11 @@ class RigidStructure:
     def reaction(self, state) -> np.ndarray:
         """(Fx, Fy, Fz, Mx, My, Mz) on the structure, moments about the base point; with a
         symmetry plane, of the whole structure (whole_reaction)."""
+        return ice_load(self, state)
+
+    def ice_load(self, state) -> np.ndarray:
+        """The ice's load on the structure (the contact forces): for a rigid structure its
+        support reaction, for a compliant one what drives it."""
         return ice_load(self, state)
 
     def summary(self) -> dict:
@@ -142,6 +166,17 @@ class BeamStructure(RigidStructure):
 
     def place(self, control, t: float) -> None:
         """Nothing: the column's base is clamped where it stands (its pose is its bending)."""
+
+    extra_columns = ("top_ux", "top_uy", "top_vx", "top_vy")
+
+    def kinematics(self) -> dict:
+        """The waterline section's, and the column top's lateral displacement and velocity."""
+        out = super().kinematics()
+        top = self.column.top_z
+        ux, uy, _ = self.column.lateral_offset(self.beam_state, top)
+        vx, vy, _ = self.column.lateral_velocity(self.beam_state, top)
+        out.update(top_ux=float(ux), top_uy=float(uy), top_vx=float(vx), top_vy=float(vy))
+        return out
 
     def stable_dt(self) -> float:
         return self.column.stable_dt()
@@ -299,8 +334,12 @@ class Wall2D:
     model_name = "rigid"
     kind = ANALYTIC
 
+    extra_columns = ()
+
     def __init__(self, case):
+        self.case = case
         self.radius = 0.5 * case.structure.diameter
+        self.acceleration = np.zeros(3)
         self.dim = 2
         self.base_point = np.array([0.0, 0.0, case.structure.base_z])
         self.pose = identity_pose()
@@ -315,12 +354,16 @@ class Wall2D:
         return np.inf
 
     place = RigidStructure.place
+    moves = RigidStructure.moves
+    kinematics = RigidStructure.kinematics
 
     def advance(self, state, dt):
         pass
 
     def reaction(self, state):
         return support_reaction(state.contact_force, state.contact_point, self.base_point)
+
+    ice_load = reaction
 
     def summary(self) -> dict:
         return {}
