@@ -29,6 +29,8 @@ def _overrides(name):
     ice = case.ice
     n = (ice.length / ice.spacing) * (ice.width / ice.spacing) * (ice.thickness / ice.spacing)
     out = {"contact.sdf_resolution": 1.0}
+    if case.case.symmetry != "none":          # the deck is the whole problem (it refuses halves)
+        out["case.symmetry"] = "none"
     if n > MAX_PARTICLES:
         out["ice.spacing"] = COARSE
     return out
