@@ -5,6 +5,8 @@ turn a finished (or partly finished) sweep into the page's table and figure.
     iceload sweep docs/validation/validation-crushing.toml --out results/validation --workers 2
     python scripts/validation_matrix.py table results/validation --out docs/validation
     python scripts/validation_matrix.py sensitivity docs/validation/sensitivity-crushing.toml
+    iceload sweep docs/validation/sensitivity-crushing.toml --out results/sensitivity
+    python scripts/validation_matrix.py sensitivity-table results/sensitivity --out docs/validation
 
 ``table`` reads every finished run's ``summary.json`` under ``runs/`` (the sweep may still be
 running) and writes ``table.md`` (one row per point: the model's
@@ -18,8 +20,21 @@ import json
 import tomllib
 from pathlib import Path
 
-from iceload.studies.validation import (markdown_table, plot_pressure, sensitivity_toml,
-                                        sweep_toml, table_rows)
+from iceload.studies.validation import (markdown_table, plot_pressure, sensitivity_markdown,
+                                        sensitivity_rows, sensitivity_toml, sweep_toml,
+                                        table_rows)
+
+
+def finished_runs(sweep_dir: Path) -> list[tuple[dict, dict]]:
+    """(resolved case, summary) of every run under ``runs/`` that has a summary."""
+    out = []
+    for run in sorted((sweep_dir / "runs").glob("*")):
+        try:
+            out.append((tomllib.loads((run / "case.toml").read_text()),
+                        json.loads((run / "summary.json").read_text())))
+        except (OSError, ValueError):
+            continue
+    return out
 
 def rows_from_runs(sweep_dir: Path) -> list[dict]:
     """Every finished run's summary under ``runs/`` with its point's keys (the summaries hold
@@ -48,7 +63,17 @@ def main(argv=None):
     t = sub.add_parser("table", help="table.md and pressure.png from a sweep folder")
     t.add_argument("sweep_dir")
     t.add_argument("--out", default="docs/validation")
+    st = sub.add_parser("sensitivity-table", help="sensitivity.md from the sensitivity sweep")
+    st.add_argument("sweep_dir")
+    st.add_argument("--out", default="docs/validation")
     args = p.parse_args(argv)
+    if args.cmd == "sensitivity-table":
+        lines = sensitivity_markdown(sensitivity_rows(finished_runs(Path(args.sweep_dir))))
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "sensitivity.md").write_text("\n".join(lines) + "\n")
+        print("\n".join(lines))
+        return
     if args.cmd in ("write", "sensitivity"):
         Path(args.path).write_text(sweep_toml() if args.cmd == "write" else sensitivity_toml())
         print(f"wrote {args.path}")

@@ -68,3 +68,34 @@ def test_the_sensitivity_sweep_moves_one_coefficient_at_a_time():
     assert len(s.points) == 1 + 2 * len(SENSITIVITY)
     for p in s.points[1:]:
         assert sum(dict(p.varied)[k] != base[k] for k in base) == 1
+
+
+def test_the_sensitivity_table_names_each_run_by_its_one_changed_coefficient():
+    """Baseline 2.0 +- 0.1 MN; the halved penalty gives 2.3 +- 0.1 MN: 1.15 of the baseline,
+    0.3 / sqrt(0.1^2 + 0.1^2) = +2.1 combined standard errors. A run with two keys off their
+    defaults is not a sensitivity row."""
+    from iceload.studies.validation import SENSITIVITY, sensitivity_rows
+
+    def case(**off):
+        c = {"method": {"symmetric": {}}, "contact": {}, "ice": {}}
+        for k, v in {**{k: v[0] for k, v in SENSITIVITY.items()}, **off}.items():
+            d = c
+            *parents, last = k.split(".")
+            for p in parents:
+                d = d.setdefault(p, {})
+            d[last] = v
+        return c
+
+    def summary(f):
+        return {"status": "completed", "mean_horizontal_force": f,
+                "mean_horizontal_force_stderr": 1.0e5, "peak_horizontal_force": 1.5 * f}
+
+    key = "contact.penalty_scale"
+    runs = [(case(**{key: 0.5}), summary(2.3e6)), (case(), summary(2.0e6)),
+            (case(**{key: 2.0, "contact.damping": 0.2}), summary(9.9e6))]
+    rows = sensitivity_rows(runs)
+    assert len(rows) == 2 and rows[0]["key"] is None and rows[0]["force"] == 2.0e6
+    r = rows[1]
+    assert r["key"] == key and r["value"] == 0.5 and r["default"] == 1.0
+    assert r["to_base"] == pytest.approx(1.15)
+    assert r["in_se"] == pytest.approx(0.3 / 0.1 / 2 ** 0.5)

@@ -144,6 +144,61 @@ def table_rows(rows: list[dict]) -> list[dict]:
     return out
 
 
+def _case_value(case: dict, key: str):
+    """The value of a dotted key in a run's resolved case.toml (a dict)."""
+    v = case
+    for part in key.split("."):
+        v = v[part]
+    return v
+
+
+def sensitivity_rows(runs: list[tuple[dict, dict]]) -> list[dict]:
+    """The coefficient sensitivity table from ``runs``, (resolved case, summary) pairs: the
+    run with every SENSITIVITY key at its default is the baseline; every other run is named
+    by the one key off its default. Per run: the key, its value and default, the sustained
+    load and standard error, its ratio to the baseline's and the difference in combined
+    standard errors, sqrt(se^2 + se_0^2)."""
+    defaults = {k: v[0] for k, v in SENSITIVITY.items()}
+    base, others = None, []
+    for case, s in runs:
+        off = [k for k in defaults if float(_case_value(case, k)) != float(defaults[k])]
+        if len(off) > 1:
+            continue
+        f = _num(s.get("mean_horizontal_force")) if s.get("status") in ("completed",
+                                                                        "reused") else None
+        row = {"key": off[0] if off else None,
+               "value": float(_case_value(case, off[0])) if off else None,
+               "default": float(defaults[off[0]]) if off else None,
+               "force": f, "err": _num(s.get("mean_horizontal_force_stderr")),
+               "peak": _num(s.get("peak_horizontal_force")), "status": s.get("status")}
+        if off:
+            others.append(row)
+        else:
+            base = row
+    order = list(SENSITIVITY)
+    others.sort(key=lambda r: (order.index(r["key"]), r["value"]))
+    for r in others:
+        ok = base is not None and base["force"] and r["force"] is not None
+        r["to_base"] = r["force"] / base["force"] if ok else None
+        se = math.hypot(r["err"] or 0.0, base["err"] or 0.0) if ok else 0.0
+        r["in_se"] = (r["force"] - base["force"]) / se if ok and se > 0.0 else None
+    return ([base] if base is not None else []) + others
+
+
+def sensitivity_markdown(rows: list[dict]) -> list[str]:
+    mn = lambda x: "–" if x is None else f"{x / 1e6:.3f}"  # noqa: E731
+    lines = ["| coefficient | value (default) | sustained load (MN) | +- | peak (MN) | "
+             "/ baseline | difference / combined s.e. |", "|---" * 7 + "|"]
+    for r in rows:
+        name = "baseline (all defaults)" if r["key"] is None else f"`{r['key']}`"
+        value = "–" if r["key"] is None else f"{r['value']:g} ({r['default']:g})"
+        to = "–" if r.get("to_base") is None else f"{r['to_base']:.3f}"
+        dz = "–" if r.get("in_se") is None else f"{r['in_se']:+.1f}"
+        lines.append(f"| {name} | {value} | {mn(r['force'])} | {mn(r['err'])} | "
+                     f"{mn(r['peak'])} | {to} | {dz} |")
+    return lines
+
+
 def _num(x):
     try:
         v = float(x)
