@@ -109,6 +109,19 @@ def test_a_killed_run_is_resumed_from_its_checkpoint(study, tmp_path):
         (out / spec.name / "loads.csv").read_bytes()
 
 
+def test_a_task_run_again_on_a_finished_run_reuses_it(study):
+    """A Dask worker that lost its scheduler is restarted and its task run again: if its run
+    had finished in the meantime, the task returns that run ("reused"), its rows untouched,
+    instead of running it again from t = 0 (which lost a two-hour run)."""
+    from iceload.studies.paper import run_one
+    out, specs, _, _ = study
+    spec = specs[0]
+    before = (out / spec.name / "loads.csv").read_bytes()
+    o = run_one(spec, str(out / spec.name))
+    assert o.status == "reused" and o.summary["status"] == "completed"
+    assert (out / spec.name / "loads.csv").read_bytes() == before
+
+
 def test_paper_cli_rejects_unknown_shape(capsys):
     assert main(["paper", "--shapes", "cone"]) == 2
     assert "cone" in capsys.readouterr().err

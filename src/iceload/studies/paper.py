@@ -277,6 +277,12 @@ def run_one(spec: RunSpec, run_dir: str, threads: int = 1) -> RunOutcome:
     out = Path(run_dir)
     try:
         case = spec.case()
+        # a task run a second time (a Dask worker that lost its scheduler is restarted and
+        # its task run again) may find its run finished: that run is the result, not run
+        # again (a 2 h run was redone from t = 0 that way)
+        done = reusable(spec, out)
+        if done is not None:
+            return RunOutcome(spec, "reused", done, "", time.perf_counter() - t0)
         # a run killed before it finished goes on from its last checkpoint (one that finished
         # but is not reusable, its outputs changed say, is run again from the start)
         finished = _read_summary(out).get("status") == "completed"
