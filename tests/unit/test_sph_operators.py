@@ -400,10 +400,10 @@ def test_support_list_kept_between_steps_gives_the_fresh_sums(name):
 
 
 def test_integer_power_of_the_artificial_stress_matches_pow():
-    """The momentum pass applies Gray's (W/W(dp))^n by products over the binary digits of n (no
+    """momentum_pass applies Gray's (W/W(dp))^n by products over the binary digits of n (no
     pow in the vectorised loop): equal to x ** n for every allowed n."""
     from numba import njit
-    from iceload.sph.pairs import _power
+    from iceload.sph.loops import _power
 
     @njit
     def power(x, n):

@@ -1,11 +1,9 @@
-"""The updated-Lagrangian SPH passes of the symmetric formulation (gather form, one thread per
-particle).
+"""Loop drivers of the updated-Lagrangian SPH passes (gather form, one thread per particle).
 
-The pair passes' loops are generated drivers (sph/drivers.py, sph/_gather.py), their physics
-the pure functions of sph/pairs.py; the functions here build each pass's data and call its
-driver. The per-particle passes (corrected stress, artificial stress) are loops of their own.
-Each thread writes only its own particle i, so the results do not depend on thread
-scheduling. ``skip`` marks particles that left the sums (failure.leaving_sums).
+Drivers own ``prange`` and the neighbor traversal; physics comes from pure functions
+(kernels, physics/*, constitutive/ice). Each thread writes only its own particle i, so the
+results do not depend on thread scheduling. ``skip`` marks particles that left the sums
+(failed particles in the ``remove`` mode).
 
 Support list. The pair sums run over the support list (sph/support.py): the neighbours
 within the support plus a thin inner skin, kept between steps, so that the pair loops have no
@@ -20,17 +18,23 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit, prange
 
+from ..constitutive.ice import advance_particle_stress
 from ..constitutive.materials import MAT_C
-from ._gather import (deformation_gather, momentum_art_gather, momentum_gather, reach_gather,
-                      stabilization_gather)
-from .kernels import kernel_constants
-from .pairs import SB_MASS, SB_P, SB_RHO, SB_V, SB_VOL, SB_WIDTH, SB_X  # noqa: F401
+from .kernels import kernel_constants, shape_dw, shape_w
 from .physics.artificial_stress import artificial_stress_tensor
+from .physics.gradient import invert_correction
+from .physics.mls import velocity_deviation
+from .physics.viscosity import monaghan_pi
+
+# r^2 + CRUSHED_ETA2 h^2 in the crushed stabilisation's coefficient: crushed particles pressed
+# closer than h/2 do not raise it further (with the MLS form's 0.01 h^2 its explicit stability
+# limit fell below the step where crushed ice was compacted, and a 3D run blew up)
+CRUSHED_ETA2 = 0.25
 
 
+@njit(cache=True, parallel=True, fastmath=True)
 def deformation_stress_pass(pts, pairs, kern, ice, law, dt, out, work):
     """Per particle: correction matrix, velocity gradient, density, stress update, failure.
 
@@ -44,16 +48,77 @@ def deformation_stress_pass(pts, pairs, kern, ice, law, dt, out, work):
     in work.crushed (J); ice.crush the crushed state (constitutive/crushed.py). The density is
     advanced afterwards, in corrected_stress_pass, so that every particle here reads
     start-of-step volumes ``pts.vol`` = m / rho (no dependence on the order of the threads).
-    The sums run over the support list (pairs: sph/support.py); the physics is
-    sph/pairs.deformation_*, the loop the generated deformation_gather (sph/drivers.py).
+    The sums run over the support list (pairs: sph/support.py).
     """
-    inv_h, cg, _, _ = kernel_constants(kern.h, kern.kind, kern.dim)
-    data = (pts.x, pts.v, pts.vol, inv_h, cg, 1e-12 * kern.h, kern.kind, kern.dim,
-            out.correction, out.velocity_gradient, ice.sigma, ice.eps_p, ice.crush, ice.failed,
-            ice.newly_failed, law.table, law.mode, dt, work.stress, work.plastic, work.crushed)
-    deformation_gather(pairs, pts.skip, data)
+    x = pts.x
+    v = pts.v
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    C_out = out.correction
+    L_out = out.velocity_gradient
+    n = x.shape[0]
+    inv_h, cg, _, _ = kernel_constants(h, kind, dim)
+    tiny = 1e-12 * h
+    for i in prange(n):
+        m00 = m01 = m02 = m10 = m11 = m12 = m20 = m21 = m22 = 0.0
+        l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
+        if not skip[i]:
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
+                d0 = xi0 - x[j, 0]
+                d1 = xi1 - x[j, 1]
+                d2 = xi2 - x[j, 2]
+                r = max(math.sqrt(d0 * d0 + d1 * d1 + d2 * d2), tiny)
+                gw = cg * shape_dw(r * inv_h, kind) / r
+                f = vol[j] * gw
+                g0 = f * d0
+                g1 = f * d1
+                g2 = f * d2
+                u0 = v[j, 0] - vi0
+                u1 = v[j, 1] - vi1
+                u2 = v[j, 2] - vi2
+                m00 -= d0 * g0
+                m01 -= d0 * g1
+                m02 -= d0 * g2
+                m10 -= d1 * g0
+                m11 -= d1 * g1
+                m12 -= d1 * g2
+                m20 -= d2 * g0
+                m21 -= d2 * g1
+                m22 -= d2 * g2
+                l00 += u0 * g0
+                l01 += u0 * g1
+                l02 += u0 * g2
+                l10 += u1 * g0
+                l11 += u1 * g1
+                l12 += u1 * g2
+                l20 += u2 * g0
+                l21 += u2 * g1
+                l22 += u2 * g2
+        C = C_out[i]
+        invert_correction(m00, m01, m02, m10, m11, m12, m20, m21, m22, dim, C)
+        # L = Lraw C^T  (L_ab = sum_c Lraw_ac C_bc)
+        L = L_out[i]
+        for b in range(3):
+            L[0, b] = l00 * C[b, 0] + l01 * C[b, 1] + l02 * C[b, 2]
+            L[1, b] = l10 * C[b, 0] + l11 * C[b, 1] + l12 * C[b, 2]
+            L[2, b] = l20 * C[b, 0] + l21 * C[b, 1] + l22 * C[b, 2]
+        advance_particle_stress(i, ice, L, dt, vol[i], law, work)
 
 
+@njit(cache=True, parallel=True, fastmath=True)
 def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
     """Zero-energy-mode control of the crushed (failed) ice, the MLS formulation's rate form
     (sph/mls_loops.mls_stabilization_pass) on the symmetric formulation's L, x_ij = x_j - x_i:
@@ -68,16 +133,97 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
     carries as the stress sigma_i - T_i / (2 V_i) (the adjoint of L, as V_i sigma_i is);
     power_i = 1/2 sum_j eta_ij |delta_ij|^2 >= 0 (W) is its dissipation. Zero for every linear
     velocity field; linear and angular momentum are conserved. A particle with no weight in
-    its support is left at zero (a first gather finds out, the second is the sum; the
-    physics: sph/pairs.stabilization_*).
+    its support is left at zero (the first inner loop finds out, the second is the sum).
     Records: pts Particles, pairs Pairs, kern Kernel, out Stabilization (T_i, a_i, power_i)."""
-    n = pts.x.shape[0]
-    inactive = np.empty(n, dtype=np.uint8)
-    reach_gather(pairs, pts.skip, (weight, pts.skip, inactive))
-    inv_h, _, cw, _ = kernel_constants(kern.h, kern.kind, kern.dim)
-    data = (pts.x, pts.v, pts.mass, pts.vol, weight, L.reshape((L.shape[0], 9)), inv_h, cw,
-            kern.kind, coef, kern.h, out.tensor, out.force, out.power)
-    stabilization_gather(pairs, inactive, data)
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    vol = pts.vol
+    skip = pts.skip
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    T_out = out.tensor
+    a_out = out.force
+    power = out.power
+    n = x.shape[0]
+    L9 = L.reshape((L.shape[0], 9))     # rows for velocity_deviation
+    inv_h, _, cw, _ = kernel_constants(h, kind, dim)
+    for i in prange(n):
+        f0 = 0.0
+        f1 = 0.0
+        f2 = 0.0
+        t00 = t01 = t02 = t10 = t11 = t12 = t20 = t21 = t22 = 0.0
+        p_stab = 0.0
+        wmax = weight[i]
+        if not skip[i]:
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                wmax = max(wmax, weight[pair_j[p]])
+        if wmax > 0.0 and not skip[i]:
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            vi0 = v[i, 0]
+            vi1 = v[i, 1]
+            vi2 = v[i, 2]
+            voli = vol[i]
+            wi = weight[i]
+            Li = L9[i]
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
+                d0 = x[j, 0] - xi0
+                d1 = x[j, 1] - xi1
+                d2 = x[j, 2] - xi2
+                r2 = d0 * d0 + d1 * d1 + d2 * d2
+                q = math.sqrt(r2) * inv_h
+                eta = max(wi, weight[j]) * coef * voli * vol[j] * cw * shape_w(q, kind) / (
+                    r2 + CRUSHED_ETA2 * h * h)
+                e0, e1, e2 = velocity_deviation(v[j, 0] - vi0, v[j, 1] - vi1, v[j, 2] - vi2,
+                                                d0, d1, d2, Li, L9[j], 0)
+                g0 = eta * e0
+                g1 = eta * e1
+                g2 = eta * e2
+                f0 += g0
+                f1 += g1
+                f2 += g2
+                t00 += g0 * d0
+                t01 += g0 * d1
+                t02 += g0 * d2
+                t10 += g1 * d0
+                t11 += g1 * d1
+                t12 += g1 * d2
+                t20 += g2 * d0
+                t21 += g2 * d1
+                t22 += g2 * d2
+                p_stab += g0 * e0 + g1 * e1 + g2 * e2
+        T = T_out[i]
+        T[0, 0] = t00
+        T[0, 1] = t01
+        T[0, 2] = t02
+        T[1, 0] = t10
+        T[1, 1] = t11
+        T[1, 2] = t12
+        T[2, 0] = t20
+        T[2, 1] = t21
+        T[2, 2] = t22
+        a_out[i, 0] = f0 / mass[i]
+        a_out[i, 1] = f1 / mass[i]
+        a_out[i, 2] = f2 / mass[i]
+        power[i] = 0.5 * p_stab
+
+
+# the neighbour record of momentum_pass: one row per particle, what a pair reads of its far
+# end side by side (written by corrected_stress_pass)
+SB_X = 0          # x (3)
+SB_V = 3          # v (3)
+SB_MASS = 6
+SB_RHO = 7
+SB_VOL = 8
+SB_P = 9          # P = V Q, row-major (9)
+SB_WIDTH = 18
 
 
 @njit(cache=True, parallel=True)
@@ -114,11 +260,52 @@ def corrected_stress_pass(sigma, C, L, x, v, mass, rho, dt, Q, vol, T, nb):
         row[SB_VOL] = vi
 
 
-def _never(n: int) -> np.ndarray:
-    """A skip mask that skips nothing."""
-    return np.zeros(n, dtype=np.uint8)
+@njit(cache=True, inline="always")
+def _momentum_pair(pi, rj, c):
+    """One pair of momentum_pass: (d, r, e = grad_i W_ij, V_j e, P_j e, -m_j Pi_ij e, the
+    viscous power m_j Pi_ij v_ij . e), branch-free but for monaghan_pi's receding-pair select.
+    pi = (x_i, v_i, rho_i) as 7 floats; rj the neighbour record of j (corrected_stress_pass);
+    c = (h, 1/h, kernel gradient constant, kernel code, sound speed, alpha, beta, r floor),
+    the pass's constants."""
+    xi0, xi1, xi2, vi0, vi1, vi2, rhoi = pi
+    h, inv_h, cg, kind, c0, alpha, beta, tiny = c
+    d0 = xi0 - rj[SB_X]
+    d1 = xi1 - rj[SB_X + 1]
+    d2 = xi2 - rj[SB_X + 2]
+    r2 = d0 * d0 + d1 * d1 + d2 * d2
+    r = max(math.sqrt(r2), tiny)
+    fw = cg * shape_dw(r * inv_h, kind) / r
+    e0 = fw * d0
+    e1 = fw * d1
+    e2 = fw * d2
+    vj = rj[SB_VOL]
+    u0 = vi0 - rj[SB_V]
+    u1 = vi1 - rj[SB_V + 1]
+    u2 = vi2 - rj[SB_V + 2]
+    vdx = u0 * d0 + u1 * d1 + u2 * d2
+    f = rj[SB_MASS] * monaghan_pi(vdx, r2, h, c0, 0.5 * (rhoi + rj[SB_RHO]), alpha,
+                                  beta)  # 0: receding
+    return (r, e0, e1, e2, vj * e0, vj * e1, vj * e2,
+            rj[SB_P] * e0 + rj[SB_P + 1] * e1 + rj[SB_P + 2] * e2,
+            rj[SB_P + 3] * e0 + rj[SB_P + 4] * e1 + rj[SB_P + 5] * e2,
+            rj[SB_P + 6] * e0 + rj[SB_P + 7] * e1 + rj[SB_P + 8] * e2,
+            -f * e0, -f * e1, -f * e2, f * (u0 * e0 + u1 * e1 + u2 * e2))
 
 
+@njit(cache=True, inline="always")
+def _power(x, bits):
+    """x ** n for an integer n in 0..31 given as its 5 binary digits ``bits`` (floats 0 or 1):
+    prod_k (bits_k x^(2^k) + 1 - bits_k), each factor exactly x^(2^k) or 1; float arithmetic
+    only (no library call, no branch, no integer test: the pair loop stays vectorisable)."""
+    y = 1.0
+    b = x
+    for k in range(5):
+        y *= bits[k] * b + (1.0 - bits[k])
+        b *= b
+    return y
+
+
+@njit(cache=True, parallel=True, fastmath=True)
 def momentum_pass(nb, Q, pairs, kern, law, visc, art, out):
     """Per particle, with e_ij = grad_i W_ij and Q = sigma C, P = V Q (corrected_stress_pass):
 
@@ -141,17 +328,89 @@ def momentum_pass(nb, Q, pairs, kern, law, visc, art, out):
     Records: pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
     art ArtificialStress, out Rates (acc_i, visc_power_i).
     """
+    offsets = pairs.offsets
+    pair_j = pairs.j
+    pair_n = pairs.n
     h = kern.h
-    inv_h, cg, cw, _ = kernel_constants(h, kern.kind, kern.dim)
-    n = art.n
-    data = (nb, Q, out.acc, out.power, h, inv_h, cg, kern.kind, law.table[MAT_C], visc.alpha,
-            visc.beta, 1e-12 * h, cw, 1.0 / art.w_dp, float(n & 1), float((n >> 1) & 1),
-            float((n >> 2) & 1), float((n >> 3) & 1), float((n >> 4) & 1), art.R)
-    # every particle's row is written; a skipped one has no pairs in the support list
-    if art.eps > 0.0:
-        momentum_art_gather(pairs, _never(nb.shape[0]), data)
-    else:
-        momentum_gather(pairs, _never(nb.shape[0]), data)
+    kind = kern.kind
+    dim = kern.dim
+    mat = law.table
+    alpha = visc.alpha
+    beta = visc.beta
+    art_eps = art.eps
+    art_n = art.n
+    w_dp = art.w_dp
+    R = art.R
+    acc = out.acc
+    visc_power = out.power
+    n = nb.shape[0]
+    c0 = mat[MAT_C]
+    inv_h, cg, cw, _ = kernel_constants(h, kind, dim)
+    tiny = 1e-12 * h
+    inv_wdp = 1.0 / w_dp
+    c = (h, inv_h, cg, kind, c0, alpha, beta, tiny)
+    bits = (float(art_n & 1), float((art_n >> 1) & 1), float((art_n >> 2) & 1),
+            float((art_n >> 3) & 1), float((art_n >> 4) & 1))
+    for i in prange(n):
+        s0 = s1 = s2 = 0.0          # sum_j V_j e_ij
+        t0 = t1 = t2 = 0.0          # sum_j P_j e_ij
+        b0 = b1 = b2 = 0.0          # viscosity and artificial stress
+        pv = 0.0
+        ri = nb[i]
+        xi0 = ri[SB_X]
+        xi1 = ri[SB_X + 1]
+        xi2 = ri[SB_X + 2]
+        vi0 = ri[SB_V]
+        vi1 = ri[SB_V + 1]
+        vi2 = ri[SB_V + 2]
+        rhoi = ri[SB_RHO]
+        if art_eps > 0.0:
+            f0 = f1 = f2 = 0.0      # sum_j f_ij e_ij, for R_i
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                j = pair_j[p]
+                rj = nb[j]
+                (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), rj, c)
+                s0 += ds0
+                s1 += ds1
+                s2 += ds2
+                t0 += dt0
+                t1 += dt1
+                t2 += dt2
+                f = rj[SB_MASS] * _power(cw * shape_w(r * inv_h, kind) * inv_wdp, bits)
+                fe0 = f * e0
+                fe1 = f * e1
+                fe2 = f * e2
+                f0 += fe0
+                f1 += fe1
+                f2 += fe2
+                b0 += db0 + R[j, 0, 0] * fe0 + R[j, 0, 1] * fe1 + R[j, 0, 2] * fe2
+                b1 += db1 + R[j, 1, 0] * fe0 + R[j, 1, 1] * fe1 + R[j, 1, 2] * fe2
+                b2 += db2 + R[j, 2, 0] * fe0 + R[j, 2, 1] * fe1 + R[j, 2, 2] * fe2
+                pv += dpv
+            b0 += R[i, 0, 0] * f0 + R[i, 0, 1] * f1 + R[i, 0, 2] * f2
+            b1 += R[i, 1, 0] * f0 + R[i, 1, 1] * f1 + R[i, 1, 2] * f2
+            b2 += R[i, 2, 0] * f0 + R[i, 2, 1] * f1 + R[i, 2, 2] * f2
+        else:
+            for p in range(offsets[i], offsets[i] + pair_n[i]):
+                (r, e0, e1, e2, ds0, ds1, ds2, dt0, dt1, dt2, db0, db1, db2,
+                 dpv) = _momentum_pair((xi0, xi1, xi2, vi0, vi1, vi2, rhoi), nb[pair_j[p]],
+                                       c)
+                s0 += ds0
+                s1 += ds1
+                s2 += ds2
+                t0 += dt0
+                t1 += dt1
+                t2 += dt2
+                b0 += db0
+                b1 += db1
+                b2 += db2
+                pv += dpv
+        inv_rhoi = 1.0 / rhoi
+        acc[i, 0] = (Q[i, 0, 0] * s0 + Q[i, 0, 1] * s1 + Q[i, 0, 2] * s2 + t0) * inv_rhoi + b0
+        acc[i, 1] = (Q[i, 1, 0] * s0 + Q[i, 1, 1] * s1 + Q[i, 1, 2] * s2 + t1) * inv_rhoi + b1
+        acc[i, 2] = (Q[i, 2, 0] * s0 + Q[i, 2, 1] * s1 + Q[i, 2, 2] * s2 + t2) * inv_rhoi + b2
+        visc_power[i] = 0.5 * ri[SB_MASS] * pv
 
 
 @njit(cache=True, parallel=True)
