@@ -53,7 +53,7 @@ class StructureShape(str, Enum):
 
 
 class StructureModel(str, Enum):
-    """The structure models by name (structure/models.py registers one class per name)."""
+    """The structure models by name (structure/structure.STRUCTURE_MODELS: one class each)."""
     RIGID = "rigid"
     BEAM = "beam"
     OSCILLATOR = "oscillator"
