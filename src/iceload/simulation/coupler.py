@@ -28,18 +28,26 @@ class Coupler:
         self.solver = solver
         self.structure = structure
         self.control = control
+        # a structure nothing prescribes stays where its own step puts it
+        self.prescribed = bool(np.any(control.structure_velocity))
+        self.moves = structure.moves
+        self._before = np.zeros(3)         # the frame's velocity at the step's start
 
     def initialize(self, state, dt: float) -> None:
         """The structure where it is at the state's time, then the solver's forces at it."""
-        self.structure.place(self.control, state.t)
+        if self.prescribed:
+            self.structure.place(self.control, state.t)
         self.solver.initialize(state, self.control, dt)
 
     def step(self, state, dt: float) -> None:
         s = self.structure
-        before = s.pose[12:15].copy()        # the frame's velocity (geometry/pose.py)
-        s.place(self.control, state.t + dt)
+        if self.moves:
+            self._before[:] = s.pose[12:15]          # geometry/pose.py: the velocity
+        if self.prescribed:
+            s.place(self.control, state.t + dt)
         self.solver.step(state, self.control, dt)
         record_structure_loads(s, state, dt)
-        # the acceleration structure.csv reports: the velocity's change over the step
-        np.subtract(s.pose[12:15], before, out=s.acceleration)
-        s.acceleration /= dt
+        if self.moves:
+            # the acceleration structure.csv reports: the velocity's change over the step
+            np.subtract(s.pose[12:15], self._before, out=s.acceleration)
+            s.acceleration /= dt

@@ -18,7 +18,7 @@ from ..config.schema import CaseConfig
 from ..errors import (CaseError, OutputWriteFailed, RunInterrupted, SimulationBlowup,
                       SymmetryLost)
 from ..io.base import Frame
-from ..io.csv import EnergyWriter, LoadsWriter, RowWriter, StructureWriter, read_csv
+from ..io.csv import EnergyWriter, LoadsWriter, StructureWriter, read_csv
 from ..io.plots import plot_displacement, plot_loads
 from ..io.vtk import VTKWriter
 from ..model.builder import EJECTA_SPEED_FACTOR, EJECTA_SPEED_FLOOR, build
@@ -29,6 +29,7 @@ from ..sph.formulations import make_formulation
 from ..sph.solver import sph_solver
 from .coupler import Coupler
 from .load_history import LoadHistory, contact_width, crushed_contact
+from .local_pressure import LocalPressure
 from .monitor import CHECK_EVERY, check_state, check_step
 from .reference_loads import (crushing_references, crushing_summary, sloping_references,
                               structure_width)
@@ -448,64 +449,6 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
 STATUS_WORDS = {"blown_up": "blown up", "symmetry_lost": "stopped: symmetry lost",
                 "interrupted": "interrupted",
                 "terminated": "interrupted (SIGTERM)", "stopped": "stopped at max_steps"}
-
-
-class LocalPressure:
-    """Face pressures for the VTP frames and the local-pressure history (local_pressure.csv:
-    time, peak panel pressure and the panel's centre): the largest mean contact force over an
-    output interval on any 0.5 m cube of a fixed grid over the structure's surface, divided by
-    the panel area 0.25 m^2 (our equivalent of a 0.5 x 0.5 m design panel)."""
-    CHECKPOINT_EXCLUDE = ("writer",)       # its file is cut back and reopened on resume
-
-    def __init__(self, structure, out_dir):
-        self.structure = structure
-        self.active = getattr(structure, "mesh", None) is not None
-        self._last = structure.panel_impulse.copy() if self.active else None
-        self.peak = 0.0
-        self.time_of_peak = 0.0
-        self.writer = None
-        if self.active:
-            self.writer = RowWriter(Path(out_dir) / "local_pressure.csv",
-                                    ("time", "peak_panel_pressure", "x", "y", "z"))
-
-    def open(self):
-        if self.writer is not None:
-            self.writer.open()
-
-    def close(self):
-        if self.writer is not None:
-            self.writer.close()
-
-    def faces(self, interval):
-        if not self.active:
-            return None
-        if interval <= 0.0:
-            return np.zeros(len(self.structure.face_area))
-        return self.structure.interval_face_pressure(interval)
-
-    def panels(self, interval, t):
-        if not self.active or interval <= 0.0:
-            return
-        imp = self.structure.panel_impulse
-        f = np.linalg.norm(imp - self._last, axis=-1) / interval
-        self._last[:] = imp
-        if not f.size:
-            return
-        k = np.unravel_index(int(np.argmax(f)), f.shape)
-        size = self.structure.panel_size
-        p = float(f[k]) / size ** 2
-        centre = self.structure.panel_origin + (np.array(k) + 0.5) * size
-        self.writer.row([t, p, *centre])
-        if p > self.peak:
-            self.peak, self.time_of_peak = p, t
-
-    def summary(self):
-        if not self.active:
-            return {}
-        return {"peak_local_pressure": self.peak,
-                "time_of_peak_local_pressure": self.time_of_peak,
-                "local_pressure_panel_m": self.structure.panel_size,
-                "structure_model": self.structure.model_name}
 
 
 def next_multiple(t: float, interval: float) -> float:
