@@ -401,9 +401,9 @@ def test_support_list_kept_between_steps_gives_the_fresh_sums(name):
 
 def test_integer_power_of_the_artificial_stress_matches_pow():
     """momentum_pass applies Gray's (W/W(dp))^n by products over the binary digits of n (no
-    pow in the vectorised loop): equal to x ** n for every allowed n."""
+    pow in the pair loop): equal to x ** n for every allowed n."""
     from numba import njit
-    from iceload.sph.loops import _power
+    from iceload.sph.physics.renormalized import _power
 
     @njit
     def power(x, n):
@@ -417,10 +417,10 @@ def test_integer_power_of_the_artificial_stress_matches_pow():
 
 
 def _stabilization(seed, linear):
-    """The crushed ice's zero-energy control (sph.loops.stabilization_pass) on a perturbed
+    """The crushed ice's zero-energy control (sph.generated_passes.stabilization_pass) on a perturbed
     cloud: random weights, random (or linear) velocities and a random L."""
     from iceload.records import Kernel, Pairs, Particles, Stabilization
-    from iceload.sph.loops import stabilization_pass
+    from iceload.sph.generated_passes import stabilization_pass
     rng = np.random.default_rng(seed)
     dx, h = 0.1, 0.12
     g = np.arange(6) * dx

@@ -19,7 +19,7 @@ lattice's pair sums a third dearer. While the list is kept, each step checks the
 alone; when one of them has come closer than the band, the list is rebuilt and it is in.
 
 Why: with the list the pair loops need no distance test (a loop with neither a branch nor a
-store; sph/loops.py).
+store; sph/drivers.py).
 The test-and-compact fill is itself a branchy scalar loop over the Verlet list, which costs
 about a third of a step: done every step it was 15-20 % of the symmetric step time.
 """

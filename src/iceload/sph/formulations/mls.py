@@ -14,7 +14,7 @@ neighbourhood - free surfaces, edges and corners included - is exact (patch test
 an isolated particle falls back to the constant basis (grad psi = 0). M_i^{-1} is stored per
 particle (state.own.minv, (N, 4, 4)); grad psi is recomputed on the fly.
 
-Passes, every step (sph/mls_loops.py):
+Passes, every step (sph/passes.py, MLS_*):
 1. volume: V_i^n = m_i / rho_i^n (state.own.volume0), the weights of this step;
 2. deformation_stress: M_i^{-1}, L_i = sum_j (v_j - v_i) (x) grad psi_j(x_i), stress update
    (constitutive/ice.update_ice_stress: Jaumann, J2 return, failure), stress/plastic work;
@@ -43,9 +43,10 @@ import numpy as np
 
 from ...constitutive.failure import leaving_sums
 from ...records import Moments, Pairs, Particles, Stabilization
-from ..mls_loops import (MB_WIDTH, mls_deformation_pass, mls_density_pass, mls_force_pass,
-                         mls_stabilization_pass)
+from ..generated_passes import (mls_deformation_pass, mls_density_pass, mls_force_pass,
+                                mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
+from ..physics.mls_pairs import MB_WIDTH
 from ..support import SupportList
 from ..symmetry import no_sync, rows_mask
 

@@ -3,15 +3,15 @@
 Passes in order, every step, on the current configuration with the shared Verlet list:
 1. (optional) Gray artificial stress R_i from sigma_i;
 2. deformation_stress: renormalization C_i, velocity gradient L_i, density, stress update
-   (Jaumann, J2 return, failure) - sph.loops.deformation_stress_pass;
+   (Jaumann, J2 return, failure) - sph.passes.DEFORMATION_STRESS;
 3. (crushed mode, once a particle has failed) stabilisation of the crushed ice: the MLS
    formulation's rate-form zero-energy-mode control (``method.symmetric.crushed_stabilization``) on
-   the pairs that touch a failed particle - sph.loops.stabilization_pass. Crushed ice flows
+   the pairs that touch a failed particle - sph.passes.STABILIZATION. Crushed ice flows
    and the plain formulation let its odd-even mode grow (a crushed plane-strain strip on a
    wall lost 20-60 % of its plateau within 0.2 s, dilating; with it the plateau holds);
 4. momentum: the pair term (sigma_i C_i + sigma_j C_j) grad W / (rho_i rho_j), the adjoint of
    the renormalized velocity gradient (Bonet & Lok 1999), with Monaghan viscosity -
-   sph.loops.corrected_stress_pass + sph.loops.momentum_pass (sigma_i - T_i / (2 V_i) with
+   sph.passes.CORRECTED_STRESS + sph.passes.MOMENTUM (sigma_i - T_i / (2 V_i) with
    the stabilisation tensor T_i, and its pair force added).
 Stable step: dt = cfl * (support/2) / (c + max |v|) (support/2 = h of the cubic kernel).
 """
@@ -21,9 +21,10 @@ import numpy as np
 
 from ...constitutive.failure import CRUSHED, leaving_sums
 from ...records import ArtificialStress, Gradients, Pairs, Particles, Rates, Stabilization
-from ..loops import (SB_WIDTH, artificial_stress_pass, corrected_stress_pass,
-                     deformation_stress_pass, momentum_pass, stabilization_pass)
+from ..generated_passes import (artificial_stress_pass, corrected_stress_pass,
+                                deformation_stress_pass, momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
+from ..physics.renormalized import SB_WIDTH
 from ..support import SupportList
 from ..symmetry import no_sync, rows_mask
 

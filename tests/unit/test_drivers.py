@@ -1,0 +1,96 @@
+"""The SPH pass drivers (sph/drivers.py): the generated module is what the template makes of
+the declarations, a declaration that names what no one gives is refused with the name, and a
+generated pass computes what its pure functions say, by hand."""
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+import numpy as np
+import pytest
+from numba import njit
+
+from iceload.sph import drivers, passes
+
+
+def test_the_generated_passes_are_current():
+    """sph/generated_passes.py is generate(passes.PASSES): after a change to a declaration or
+    to a function's parameters, ``python -m iceload.sph.passes`` writes it again."""
+    assert drivers.GENERATED.read_text() == drivers.generate(passes.PASSES)
+
+
+@njit(cache=False, inline="always")
+def _count_pair(j, w):
+    """Increments of a weighted count and of the largest weight."""
+    return 1.0, w[j]
+
+
+@njit(cache=False, inline="always")
+def _take(i, w):
+    wi = w[i]
+    return wi
+
+
+@njit(cache=False, inline="always")
+def _largest(j, w):
+    wj = w[j]
+    return wj
+
+
+@njit(cache=False, inline="always")
+def _store(i, acc, out):
+    out[i, 0] = acc[0]
+    out[i, 1] = acc[1]
+    out[i, 2] = acc[2]
+
+
+def _demo_passes():
+    return (drivers.Pass(
+        name="demo_pass", doc="test", args=("w", "pairs", "out"), count="w.shape[0]",
+        start=(_take,),
+        sweeps=(drivers.Sweep(_count_pair, ("count", "total")),
+                drivers.Sweep(_largest, ("wi",), op="max", init=None, when="count > 1.0")),
+        groups={"acc": ("count", "total", "wi")}, finish=(_store,)),)
+
+
+def test_a_generated_pass_sums_and_maxes_over_the_list(tmp_path):
+    """A small pass generated into a module of its own and compiled: per particle the number
+    of pairs, the sum of the neighbours' weights, and the largest weight over itself and its
+    neighbours where it has more than one pair (else its own), computed by hand."""
+    src = drivers.generate(_demo_passes()).replace(f"from {__name__} import",
+                                                   "from test_drivers_functions import")
+    (tmp_path / "demo_generated.py").write_text(src.replace("cache=True", "cache=False"))
+    sys.modules["test_drivers_functions"] = sys.modules[__name__]
+    spec = importlib.util.spec_from_file_location("demo_generated", tmp_path / "demo_generated.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    from iceload.records import Pairs
+    w = np.array([0.5, 2.0, 1.0, 3.0])
+    lists = [[1, 2], [0], [], [0, 1, 2]]
+    offsets = np.array([0, 2, 3, 3], dtype=np.int64)
+    j = np.array([1, 2, 0, 0, 1, 2], dtype=np.int64)
+    n = np.array([2, 1, 0, 3], dtype=np.int64)
+    out = np.zeros((4, 3))
+    mod.demo_pass(w, Pairs(offsets, j, n), out)
+    for i, nbrs in enumerate(lists):
+        assert out[i, 0] == len(nbrs)
+        assert out[i, 1] == sum(w[k] for k in nbrs)
+        assert out[i, 2] == (max([w[i]] + [w[k] for k in nbrs]) if len(nbrs) > 1 else w[i])
+
+
+def test_a_name_nothing_gives_is_refused_with_its_name():
+    @njit(inline="always")
+    def needs_speed(j, w, speed):
+        return w[j] * speed
+
+    bad = drivers.Pass(name="bad_pass", doc="", args=("w", "pairs"), count="w.shape[0]",
+                       sweeps=(drivers.Sweep(needs_speed, ("s",)),))
+    with pytest.raises(drivers.DriverError, match="speed"):
+        drivers.generate((bad,))
+
+
+def test_a_pair_returning_the_wrong_number_of_values_is_refused():
+    wrong = drivers.Pass(name="wrong_pass", doc="", args=("w", "pairs"), count="w.shape[0]",
+                         sweeps=(drivers.Sweep(_count_pair, ("only_one",)),))
+    with pytest.raises(drivers.DriverError, match="returns 2 values for 1"):
+        drivers.generate((wrong,))
