@@ -7,50 +7,32 @@
      matrix it is exact for linear fields)
 (14) density summation  rho_i   = sum_j m_j W_ij (+ the self term m_i W(0))
 The self term j = i is included in (11) and (14); it carries no gradient.
-Fields f are (N,) scalars.
+Fields f are (N,) scalars; the list is a Verlet CSR (the neighbours of i are
+indices[offsets[i] : offsets[i + 1]]). The pair functions are sph/physics/approximation.py,
+their passes sph/passes.py.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from numba import njit, prange
 
-from .kernels import kernel_dwdr, kernel_w
+from ..records import Kernel, Pairs
+from .generated_passes import gradient_pass, interpolation_pass
 
 
-@njit(cache=True, parallel=True)
+def _pairs(offsets, indices) -> Pairs:
+    return Pairs(offsets[:-1], indices, np.diff(offsets))
+
+
 def interpolate(x, vol, f, h, offsets, indices, kind, dim):
-    n = x.shape[0]
-    out = np.empty(n)
-    for i in prange(n):
-        acc = vol[i] * f[i] * kernel_w(0.0, h, kind, dim)
-        for p in range(offsets[i], offsets[i + 1]):
-            j = indices[p]
-            r = math.sqrt((x[i, 0] - x[j, 0]) ** 2 + (x[i, 1] - x[j, 1]) ** 2
-                          + (x[i, 2] - x[j, 2]) ** 2)
-            acc += vol[j] * f[j] * kernel_w(r, h, kind, dim)
-        out[i] = acc
+    """Eq. (11)."""
+    out = np.empty(x.shape[0])
+    interpolation_pass(x, vol, f, _pairs(offsets, indices), Kernel(h, kind, dim), out)
     return out
 
 
-@njit(cache=True, parallel=True)
 def _gradient(x, vol, f, h, offsets, indices, kind, dim, difference):
-    n = x.shape[0]
-    out = np.zeros((n, 3))
-    for i in prange(n):
-        for p in range(offsets[i], offsets[i + 1]):
-            j = indices[p]
-            d0 = x[i, 0] - x[j, 0]
-            d1 = x[i, 1] - x[j, 1]
-            d2 = x[i, 2] - x[j, 2]
-            r = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
-            if r == 0.0:
-                continue
-            fac = vol[j] * (f[j] - f[i] if difference else f[j]) * kernel_dwdr(r, h, kind, dim) / r
-            out[i, 0] += fac * d0
-            out[i, 1] += fac * d1
-            out[i, 2] += fac * d2
+    out = np.zeros((x.shape[0], 3))
+    gradient_pass(x, vol, f, _pairs(offsets, indices), Kernel(h, kind, dim), difference, out)
     return out
 
 

@@ -4,6 +4,7 @@ run ``python -m iceload.sph.passes`` (a test checks that this file is up to date
 # flake8: noqa
 from numba import njit, prange
 
+from iceload.sph.physics.approximation import gradient_pair, self_value, store_value, store_vector, value_pair
 from iceload.sph.physics.mls_pairs import density_and_record, force_out, force_pair, force_start, mls_stress_update, moment_inverse_and_gradient, moment_pair, moment_start, pair_constants, record_start, stabilization_viscosity_out, stabilization_viscosity_pair, value_constants
 from iceload.sph.physics.renormalized import acceleration, artificial_stress, carried_stress, correction_and_gradient, deformation_pair, gradient_constants, momentum_constants, momentum_pair, momentum_pair_with_art, neighbour_record, position_velocity, record_state, stress_update, updated_volume
 from iceload.sph.physics.stabilization import neighbour_weight, stabilization_constants, stabilization_out, stabilization_pair, stabilization_state
@@ -482,3 +483,46 @@ def mls_force_pass(pts, Minv, Q, pairs, kern, acc):
                 f1 += _d1
                 f2 += _d2
         force_out(i, f0, f1, f2, skip, mass, acc)
+
+
+@njit(cache=True, parallel=True)
+def interpolation_pass(x, vol, f, pairs, kern, out):
+    """The study's eq. (11): out_i = sum_j V_j f_j W_ij + V_i f_i W(0) (pairs: every
+    neighbour within the support; kern Kernel)."""
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    _pairs_offsets = pairs.offsets
+    _pairs_j = pairs.j
+    _pairs_n = pairs.n
+    _n = x.shape[0]
+    for i in prange(_n):
+        value = self_value(i, vol, f, h, kind, dim)
+        for _p in range(_pairs_offsets[i], _pairs_offsets[i] + _pairs_n[i]):
+            j = _pairs_j[_p]
+            _d0 = value_pair(i, j, x, vol, f, h, kind, dim)
+            value += _d0
+        store_value(i, value, out)
+
+
+@njit(cache=True, parallel=True)
+def gradient_pass(x, vol, f, pairs, kern, difference, out):
+    """The study's eq. (12) (difference = False) or (13) (True) into out (N, 3)."""
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    _pairs_offsets = pairs.offsets
+    _pairs_j = pairs.j
+    _pairs_n = pairs.n
+    _n = x.shape[0]
+    for i in prange(_n):
+        g0 = 0.0
+        g1 = 0.0
+        g2 = 0.0
+        for _p in range(_pairs_offsets[i], _pairs_offsets[i] + _pairs_n[i]):
+            j = _pairs_j[_p]
+            _d0, _d1, _d2 = gradient_pair(i, j, x, vol, f, h, kind, dim, difference)
+            g0 += _d0
+            g1 += _d1
+            g2 += _d2
+        store_vector(i, g0, g1, g2, out)

@@ -11,6 +11,7 @@ Skipped particles (``skip``: out of every sum) have no pairs and no sweep.
 from __future__ import annotations
 
 from .drivers import Pass, Sweep
+from .physics import approximation as ap
 from .physics import mls_pairs as ml
 from .physics import renormalized as rn
 from .physics import stabilization as st
@@ -225,8 +226,30 @@ MLS_FORCE = Pass(
     finish=(ml.force_out,),
 )
 
+INTERPOLATION = Pass(
+    name="interpolation_pass",
+    doc="""The study's eq. (11): out_i = sum_j V_j f_j W_ij + V_i f_i W(0) (pairs: every
+    neighbour within the support; kern Kernel).""",
+    args=("x", "vol", "f", "pairs", "kern", "out"),
+    bind=_KERNEL,
+    start=(ap.self_value,),
+    sweeps=(Sweep(ap.value_pair, ("value",), init=None),),
+    finish=(ap.store_value,),
+    fastmath=False,
+)
+
+GRADIENT = Pass(
+    name="gradient_pass",
+    doc="""The study's eq. (12) (difference = False) or (13) (True) into out (N, 3).""",
+    args=("x", "vol", "f", "pairs", "kern", "difference", "out"),
+    bind=_KERNEL,
+    sweeps=(Sweep(ap.gradient_pair, ("g0", "g1", "g2")),),
+    finish=(ap.store_vector,),
+    fastmath=False,
+)
+
 PASSES = (DEFORMATION_STRESS, STABILIZATION, CORRECTED_STRESS, MOMENTUM, ARTIFICIAL_STRESS,
-          MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE)
+          MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE, INTERPOLATION, GRADIENT)
 
 
 def main() -> int:
