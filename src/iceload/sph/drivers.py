@@ -165,9 +165,9 @@ def _step(fn, known: set[str], use, where: str) -> str:
 
 def _groups(spec: Pass, known: set[str], out: list[str], final: bool, indent: str = "        "):
     """Emit the groups whose members are all known (after setup: groups of constants; before
-    the sweeps: of start values; after them, every group left). A tuple is built where it is used, never returned by a
-    function and unpacked: Numba 0.61's array analysis fails on a nested tuple unpacked in a
-    parallel loop ("Dimension mismatch")."""
+    the sweeps: of start values; after them, every group left). A tuple is built where it
+    is used, never returned by a function and unpacked: Numba's array analysis (0.68) fails
+    on a nested tuple unpacked in a parallel loop ("Dimension mismatch")."""
     for name, members in spec.groups.items():
         if name in known:
             continue
