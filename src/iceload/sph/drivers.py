@@ -105,34 +105,29 @@ def _parameters(fn) -> list[str]:
     return list(inspect.signature(_function(fn)).parameters)
 
 
-def _returns(fn) -> list[ast.expr] | None:
+def _returns(fn) -> tuple[list[ast.expr] | None, bool]:
     """The expressions of ``fn``'s last statement if it is a ``return`` (a tuple's elements, or
-    the one value); None if it returns nothing. Where it returns one value that is not
-    written as a tuple, the list holds that value alone (``_target`` assigns it whole)."""
-    tree = ast.parse(textwrap.dedent(inspect.getsource(_function(fn))))
-    body = tree.body[0].body
-    last = body[-1]
-    if not isinstance(last, ast.Return) or last.value is None:
-        return None
-    value = last.value
-    return list(value.elts) if isinstance(value, ast.Tuple) else [value]
-
-
-def _returns_tuple(fn) -> bool:
+    the one value; None if it returns nothing), and whether it is written as a tuple (a
+    one-name return not written as one is assigned whole: ``_target``)."""
     tree = ast.parse(textwrap.dedent(inspect.getsource(_function(fn))))
     last = tree.body[0].body[-1]
-    return isinstance(last, ast.Return) and isinstance(last.value, ast.Tuple)
+    if not isinstance(last, ast.Return) or last.value is None:
+        return None, False
+    value = last.value
+    if isinstance(value, ast.Tuple):
+        return list(value.elts), True
+    return [value], False
 
 
 def _target(names: list[str], fn) -> str:
     """The left side that takes ``fn``'s return: unpacked where it returns a tuple."""
-    if len(names) == 1 and _returns_tuple(fn):
+    if len(names) == 1 and _returns(fn)[1]:
         return names[0] + ","
     return ", ".join(names)
 
 
 def _returned_names(fn, what: str) -> list[str]:
-    values = _returns(fn)
+    values, _ = _returns(fn)
     if values is None:
         return []
     if not all(isinstance(v, ast.Name) for v in values):
@@ -234,7 +229,7 @@ def _lines(spec: Pass) -> tuple[list[str], set[tuple[str, str]]]:
                               f"not return: {sorted(set(sweep.acc) - known)}")
         known |= set(sweep.acc)
         use(sweep.pair)
-        values = _returns(sweep.pair)
+        values, _ = _returns(sweep.pair)
         if values is None or len(values) != len(sweep.acc):
             raise DriverError(f"{spec.name}: {_function(sweep.pair).__name__} returns "
                               f"{0 if values is None else len(values)} values for "

@@ -5,7 +5,7 @@ run ``python -m iceload.sph.passes`` (a test checks that this file is up to date
 from numba import njit, prange
 
 from iceload.sph.physics.approximation import gradient_pair, self_value, store_value, store_vector, value_pair
-from iceload.sph.physics.mls_pairs import density_and_record, force_out, force_pair, force_start, mls_stress_update, moment_inverse_and_gradient, moment_pair, moment_start, pair_constants, record_start, stabilization_viscosity_out, stabilization_viscosity_pair, value_constants
+from iceload.sph.physics.mls_pairs import density_and_record, force_out, force_pair, force_start, mls_stress_update, moment_inverse_and_gradient, moment_pair, pair_constants, record_start, self_moment, stabilization_viscosity_out, stabilization_viscosity_pair, value_constants
 from iceload.sph.physics.renormalized import acceleration, artificial_stress, carried_stress, correction_and_gradient, deformation_pair, gradient_constants, momentum_constants, momentum_pair, momentum_pair_with_art, neighbour_record, position_velocity, record_state, stress_update, updated_volume
 from iceload.sph.physics.stabilization import neighbour_weight, stabilization_constants, stabilization_out, stabilization_pair, stabilization_state
 
@@ -112,7 +112,8 @@ def stabilization_pass(pts, L, pairs, kern, weight, coef, out):
     kc = (inv_h, cw, kind, h, coef)
     _n = x.shape[0]
     for i in prange(_n):
-        xi0, xi1, xi2, vi0, vi1, vi2, voli, wi, Li, wmax = stabilization_state(i, x, v, vol, weight, L9)
+        xi0, xi1, xi2, vi0, vi1, vi2 = position_velocity(i, x, v)
+        voli, wi, Li, wmax = stabilization_state(i, vol, weight, L9)
         xi = (xi0, xi1, xi2)
         vi = (vi0, vi1, vi2)
         if not skip[i]:
@@ -298,7 +299,8 @@ def mls_deformation_pass(pts, pairs, kern, ql, ice, law, dt, out, work):
     kc = (inv_h, cw, kind)
     _n = x.shape[0]
     for i in prange(_n):
-        xi0, xi1, xi2, vi0, vi1, vi2, m0 = moment_start(i, x, v, vol0, cw, w0)
+        xi0, xi1, xi2, vi0, vi1, vi2 = position_velocity(i, x, v)
+        m0 = self_moment(i, vol0, cw, w0)
         xi = (xi0, xi1, xi2)
         vi = (vi0, vi1, vi2)
         m1x = 0.0

@@ -37,16 +37,10 @@ def value_constants(h, kind, dim):
 
 
 @njit(cache=True, inline="always")
-def moment_start(i, x, v, vol0, cw, w0):
-    """x_i, v_i and the self term of m0, V_i W(0)."""
-    xi0 = x[i, 0]
-    xi1 = x[i, 1]
-    xi2 = x[i, 2]
-    vi0 = v[i, 0]
-    vi1 = v[i, 1]
-    vi2 = v[i, 2]
+def self_moment(i, vol0, cw, w0):
+    """The self term of m0, V_i W(0)."""
     m0 = vol0[i] * (cw * w0)
-    return xi0, xi1, xi2, vi0, vi1, vi2, m0
+    return m0
 
 
 @njit(cache=True, inline="always")

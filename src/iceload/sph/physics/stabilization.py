@@ -38,20 +38,14 @@ def stabilization_constants(h, kind, dim):
 
 
 @njit(cache=True, inline="always")
-def stabilization_state(i, x, v, vol, weight, L9):
-    """What particle i carries into its pairs: x_i, v_i (grouped by the pass as xi, vi), V_i,
-    w_i, its L_i row, and the start of the largest weight in its support (its own)."""
-    xi0 = x[i, 0]
-    xi1 = x[i, 1]
-    xi2 = x[i, 2]
-    vi0 = v[i, 0]
-    vi1 = v[i, 1]
-    vi2 = v[i, 2]
+def stabilization_state(i, vol, weight, L9):
+    """What particle i carries into its pairs besides x_i and v_i: V_i, w_i, its L_i row, and
+    the start of the largest weight in its support (its own)."""
     voli = vol[i]
     wi = weight[i]
     Li = L9[i]
     wmax = wi
-    return xi0, xi1, xi2, vi0, vi1, vi2, voli, wi, Li, wmax
+    return voli, wi, Li, wmax
 
 
 @njit(cache=True, inline="always")
