@@ -94,3 +94,21 @@ def test_a_pair_returning_the_wrong_number_of_values_is_refused():
                          sweeps=(drivers.Sweep(_count_pair, ("only_one",)),))
     with pytest.raises(drivers.DriverError, match="returns 2 values for 1"):
         drivers.generate((wrong,))
+
+
+
+def test_two_functions_of_one_name_are_refused():
+    """The generated module imports every function by its name: two of one name from two
+    modules would leave one pass calling the other's."""
+    from iceload.sph.physics import mls_pairs
+
+    def value_constants(h, kind, dim):          # the name of mls_pairs.value_constants
+        inv_h = 1.0 / h
+        return inv_h
+
+    passes_ = [drivers.Pass(name=f"p{k}", doc="", args=("h", "kind", "dim"), count="1",
+                            setup=fn)
+               for k, fn in enumerate((mls_pairs.value_constants, value_constants))]
+    assert drivers.generate(passes_[:1])
+    with pytest.raises(drivers.DriverError, match="two functions named value_constants"):
+        drivers.generate(passes_)

@@ -160,7 +160,8 @@ def _step(fn, known: set[str], use, where: str) -> str:
 
 def _groups(spec: Pass, known: set[str], out: list[str], final: bool, indent: str = "        "):
     """Emit the groups whose members are all known (after setup: groups of constants; before
-    the sweeps: of start values; after them, every group left). A tuple is built where it
+    the sweeps: of start values; after them and after each finishing function, those whose
+    members are now all known; ``final``: a group still incomplete at the end is an error). A tuple is built where it
     is used, never returned by a function and unpacked: Numba's array analysis (0.68) fails
     on a nested tuple unpacked in a parallel loop ("Dimension mismatch")."""
     for name, members in spec.groups.items():
@@ -251,9 +252,11 @@ def _lines(spec: Pass) -> tuple[list[str], set[tuple[str, str]]]:
                 out.append(f"{inner}{a} += {d}")
             else:
                 out.append(f"{inner}{a} = max({a}, {d})")
-    _groups(spec, known, out, final=True)
+    _groups(spec, known, out, final=False)
     for fn in spec.finish:
         out.append(_step(fn, known, use, f"{spec.name} finish"))
+        _groups(spec, known, out, final=False)
+    _groups(spec, known, out, final=True)
     return out, imports
 
 
@@ -274,7 +277,11 @@ def generate(specs) -> str:
         bodies.append("\n".join(lines))
         imports |= used
     by_module: dict[str, list[str]] = {}
+    owner: dict[str, str] = {}
     for module, name in sorted(imports):
+        if owner.setdefault(name, module) != module:
+            raise DriverError(f"two functions named {name} ({owner[name]} and {module}): the "
+                              "generated module imports both by name; rename one")
         by_module.setdefault(module, []).append(name)
     head = [HEADER]
     for module, names in by_module.items():

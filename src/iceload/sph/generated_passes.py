@@ -8,6 +8,7 @@ from iceload.sph.physics.approximation import gradient_pair, self_value, store_v
 from iceload.sph.physics.mls_pairs import density_and_record, force_out, force_pair, force_start, mls_stress_update, moment_inverse_and_gradient, moment_pair, pair_constants, record_start, self_moment, stabilization_viscosity_out, stabilization_viscosity_pair, value_constants
 from iceload.sph.physics.renormalized import acceleration, artificial_stress, carried_stress, correction_and_gradient, deformation_pair, gradient_constants, momentum_constants, momentum_pair, momentum_pair_with_art, neighbour_record, position_velocity, record_state, stress_update, updated_volume
 from iceload.sph.physics.stabilization import neighbour_weight, stabilization_constants, stabilization_out, stabilization_pair, stabilization_state
+from iceload.sph.physics.tl_pairs import bond_force_constants, bond_force_out, bond_force_pair, bond_force_start, carried_piola, deformation_gradient, deformation_rate, gradient_constant, pack_hourglass, pack_kinematics, reference_pair, reference_start, reference_stress_update, skipped_fields, strain_norm, validity
 
 
 @njit(cache=True, parallel=True, fastmath=True)
@@ -528,3 +529,259 @@ def gradient_pass(x, vol, f, pairs, kern, difference, out):
             g1 += _d1
             g2 += _d2
         store_vector(i, g0, g1, g2, out)
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def tl_deformation_pass(ref, pts, pairs, kern, ice, law, dt, out, work):
+    """Per particle i (not skipped), over its active reference bonds j (records: ref
+    Reference, pts Particles (rho and vol written), pairs Pairs, kern Kernel, ice IceFields
+    (updated), law Law, out TLFieldsOut (C, F, dF, L, Q, cut written), work Work):
+
+    M_i  = sum_j V0_j (X_j - X_i) (x) g_ij,       C_i = M_i^{-T}  (physics/gradient.py;
+           the corrected gradient C_i g_ij is exact for linear fields, 2D: x-y block only),
+    F_i  = I + [sum_j V0_j (u_j - u_i) (x) g_ij] C_i^T   (= sum_j V0_j (x_j - x_i) (x) C_i g_ij
+           in exact arithmetic; the displacement form gives F = I to round-off at t = 0),
+    dF_i = [sum_j V0_j (v_j - v_i) (x) g_ij] C_i^T,
+    J_i  = det F_i, L_i = dF_i F_i^{-1}, rho_i = rho0_i / J_i, V_i = m_i / rho_i = V0_i J_i,
+    sigma_i from the shared stress update (Jaumann rate, J2 return, failure, with the stress,
+    plastic and crushed-layer work, as the symmetric formulation does),
+    P_i  = J_i sigma_i F_i^{-T} (first Piola-Kirchhoff), Q_i = P_i C_i (Q_out, the stress
+           carried into tl_force_pass; Q_i g_ij = P_i (C_i g_ij)).
+
+    Invalid particle: no active bond left, or J_i outside (j_min, j_max): its reference map is
+    meaningless; it gets zero stress, zero Q and L, cut[i] = 1 and failed = newly_failed = 1
+    (its density/volume keep their last valid values). The caller removes cut particles from
+    the sums from the next step on. Skipped particles get C = I and zero L and Q; F keeps its
+    last value. Fd_out holds dF (zero for skipped and invalid particles): since F is linear in
+    the positions and the leapfrog drift is x^{n+1} = x^n + dt v^{n+1/2}, F^n = F^{n+1} - dt dF
+    exactly (used by the hourglass energy bookkeeping of tl_force_pass).
+    The bonds are the active ones (j not skipped, 0 < r0 < support) of the support list
+    (sph/support.py, rebuilt when the skip mask changes), which tl_force_pass reads too."""
+    X = ref.X
+    rho0 = ref.rho0
+    j_min = ref.j_min
+    j_max = ref.j_max
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    vol = pts.vol
+    skip = pts.skip
+    pair_n = pairs.n
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    sigma = ice.sigma
+    failed = ice.failed
+    newly_failed = ice.newly_failed
+    C_out = out.C
+    F_out = out.F
+    Fd_out = out.Fd
+    L_out = out.L
+    Q_out = out.Q
+    cut = out.cut
+    _pairs_offsets = pairs.offsets
+    _pairs_j = pairs.j
+    _pairs_n = pairs.n
+    inv_h, cg = gradient_constant(h, kind, dim)
+    kc = (inv_h, cg, kind)
+    jr = (j_min, j_max)
+    _n = X.shape[0]
+    for i in prange(_n):
+        Xi0, Xi1, Xi2, ui0, ui1, ui2, vi0, vi1, vi2 = reference_start(i, X, x, v)
+        Xi = (Xi0, Xi1, Xi2)
+        ui = (ui0, ui1, ui2)
+        vi = (vi0, vi1, vi2)
+        m00 = 0.0
+        m01 = 0.0
+        m02 = 0.0
+        m10 = 0.0
+        m11 = 0.0
+        m12 = 0.0
+        m20 = 0.0
+        m21 = 0.0
+        m22 = 0.0
+        u00 = 0.0
+        u01 = 0.0
+        u02 = 0.0
+        u10 = 0.0
+        u11 = 0.0
+        u12 = 0.0
+        u20 = 0.0
+        u21 = 0.0
+        u22 = 0.0
+        w00 = 0.0
+        w01 = 0.0
+        w02 = 0.0
+        w10 = 0.0
+        w11 = 0.0
+        w12 = 0.0
+        w20 = 0.0
+        w21 = 0.0
+        w22 = 0.0
+        if not skip[i]:
+            for _p in range(_pairs_offsets[i], _pairs_offsets[i] + _pairs_n[i]):
+                j = _pairs_j[_p]
+                _d0, _d1, _d2, _d3, _d4, _d5, _d6, _d7, _d8, _d9, _d10, _d11, _d12, _d13, _d14, _d15, _d16, _d17, _d18, _d19, _d20, _d21, _d22, _d23, _d24, _d25, _d26 = reference_pair(j, X, x, v, mass, rho0, Xi, ui, vi, kc)
+                m00 += _d0
+                m01 += _d1
+                m02 += _d2
+                m10 += _d3
+                m11 += _d4
+                m12 += _d5
+                m20 += _d6
+                m21 += _d7
+                m22 += _d8
+                u00 += _d9
+                u01 += _d10
+                u02 += _d11
+                u10 += _d12
+                u11 += _d13
+                u12 += _d14
+                u20 += _d15
+                u21 += _d16
+                u22 += _d17
+                w00 += _d18
+                w01 += _d19
+                w02 += _d20
+                w10 += _d21
+                w11 += _d22
+                w12 += _d23
+                w20 += _d24
+                w21 += _d25
+                w22 += _d26
+        MUW = (m00, m01, m02, m10, m11, m12, m20, m21, m22, u00, u01, u02, u10, u11, u12, u20, u21, u22, w00, w01, w02, w10, w11, w12, w20, w21, w22)
+        skipped_fields(i, skip, C_out, L_out, Q_out, Fd_out)
+        J, i00, i01, i02, i10, i11, i12, i20, i21, i22 = deformation_gradient(i, MUW, skip, dim, C_out, F_out)
+        Finv = (i00, i01, i02, i10, i11, i12, i20, i21, i22)
+        live = validity(i, J, skip, pair_n, jr, L_out, Q_out, Fd_out, sigma, cut, failed, newly_failed)
+        deformation_rate(i, live, MUW, Finv, C_out, Fd_out, L_out)
+        reference_stress_update(i, live, J, rho0, mass, rho, vol, L_out, ice, dt, law, work)
+        carried_piola(i, live, J, Finv, sigma, C_out, Q_out)
+
+
+@njit(cache=True, parallel=True)
+def tl_pack_pass(ref, pts, fields, ice, law, hg, nb):
+    """nb[i] = the neighbour record of particle i (physics/tl_pairs.NB_*: Q_i, F_i, dF_i,
+    x_i, v_i, X_i, m_i, rho_i, V0_i = m_i / rho0_i and the hourglass weight hg_i: 0 where
+    stab = 0 or i is cut, else physics/total_lagrangian.hourglass_weight of its state, 1 for
+    elastic ice, the tangent share for ice that flows); records: ref Reference, pts
+    Particles, fields TLFieldsOut (read), ice IceFields (read), law Law, hg Hourglass, nb
+    (N, NB_WIDTH) out. Why: tl_force_pass reads 40 numbers of each bond's far end j; from
+    nine arrays they lie on about a dozen cache lines, from one row on five."""
+    X = ref.X
+    rho0 = ref.rho0
+    x = pts.x
+    v = pts.v
+    mass = pts.mass
+    rho = pts.rho
+    Q = fields.Q
+    F = fields.F
+    Fd = fields.Fd
+    cut = fields.cut
+    sigma = ice.sigma
+    eps_p = ice.eps_p
+    crush = ice.crush
+    failed = ice.failed
+    mat = law.table
+    ids = law.ids
+    mode = law.mode
+    stab = hg.stab
+    _n = X.shape[0]
+    for i in prange(_n):
+        pack_kinematics(i, X, x, v, mass, rho, rho0, Q, F, Fd, nb)
+        pack_hourglass(i, cut, sigma, eps_p, crush, failed, mat, ids, mode, stab, nb)
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def tl_force_pass(nb, skip, pairs, kern, law, visc, hg, dt, out):
+    """Per particle i (not skipped), over its active reference bonds j (nb (N, NB_WIDTH) the
+    neighbour records of tl_pack_pass, skip (N,) uint8 the rows not formed; records: pairs
+    Pairs, kern Kernel, law Law, visc Viscosity, hg Hourglass (its power and work written),
+    out Rates (acc_i, visc_power_i)):
+
+    stress (adjoint of dF in tl_deformation_pass, from the internal power
+    sum_i V0_i P_i : dF_i = sum_i sum_j V0_i V0_j (v_j - v_i) . P_i C_i g_ij):
+
+        m_i a_i = sum_j V0_i V0_j (Q_i + Q_j) g_ij      (Q = P C, g_ji = -g_ij)
+
+    antisymmetric in (i, j); its power is -sum_i V0_i P_i : dF_i = -sum_i V_i sigma_i : L_i,
+    exactly minus the stress power booked in e_int (semi-discrete energy balance);
+
+    hourglass (Ganzenmueller 2015, LAMMPS TLSPH), weighted by the state of both ends
+    (w = hourglass_weight, in the records: 1 elastic, the tangent share while the ice flows,
+    0 for a cut particle or a failed one without a stress):
+
+        eps_ij = 1/2 (F_i + F_j)(X_j - X_i) - (x_j - x_i),
+        kappa_ij = w_i w_j stab E V0_i V0_j W0_ij / max(r0, HG_R_FLOOR h)^2,
+        m_i a_i += -kappa_ij eps_ij
+
+    (eps_ji = -eps_ij: antisymmetric; zero for any linear map x = A X + b, so no force under
+    uniform deformation or rigid motion); its power, the rate at which it takes kinetic energy,
+    hg_i = 1/2 sum_j kappa_ij eps_ij . (v_i - v_j), is not sign-definite (a penalty force stores
+    and returns energy) and is added to visc_power_i (the protocol's "viscosity and
+    stabilisation" power) so that the energy account closes; hg_work_i += dt hg_i (J);
+
+    Monaghan viscosity in the current configuration with the reference kernel derivative,
+    directed along the current pair vector (LAMMPS TLSPH): e_ij = W'(r0) dx / |dx|,
+    Pi_ij = monaghan_pi(v_ij . dx, |dx|^2, h, c, (rho_i + rho_j)/2, alpha, beta) (rho current),
+
+        a_i += -sum_j m_j Pi_ij e_ij,   visc_power_i = 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0
+
+    (central, antisymmetric; v_ij = v_i - v_j). The bond function has no branch (the
+    hourglass condition is the factor hg_i hg_j of the records' weights). A current pair
+    distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
+    (v_ij . dx = 0)."""
+    h = kern.h
+    kind = kern.kind
+    dim = kern.dim
+    mat = law.table
+    alpha = visc.alpha
+    beta = visc.beta
+    stab = hg.stab
+    E = hg.E
+    hg_power = hg.power
+    hg_work = hg.work
+    acc = out.acc
+    visc_power = out.power
+    _pairs_offsets = pairs.offsets
+    _pairs_j = pairs.j
+    _pairs_n = pairs.n
+    inv_h, cg, cw, c0, tiny, r_floor = bond_force_constants(h, kind, dim, mat)
+    c = (h, inv_h, cg, cw, kind, c0, alpha, beta, tiny, r_floor, stab, E)
+    _n = nb.shape[0]
+    for i in prange(_n):
+        mi, v0i, inv_mi, Xi0, Xi1, Xi2, xi0, xi1, xi2, vi0, vi1, vi2, rhoi, hg_i, qi00, qi01, qi02, qi10, qi11, qi12, qi20, qi21, qi22 = bond_force_start(i, nb)
+        pi = (mi, v0i, inv_mi, Xi0, Xi1, Xi2, xi0, xi1, xi2, vi0, vi1, vi2, rhoi, hg_i)
+        qi = (qi00, qi01, qi02, qi10, qi11, qi12, qi20, qi21, qi22)
+        a0 = 0.0
+        a1 = 0.0
+        a2 = 0.0
+        pv = 0.0
+        ph = 0.0
+        if not skip[i]:
+            for _p in range(_pairs_offsets[i], _pairs_offsets[i] + _pairs_n[i]):
+                j = _pairs_j[_p]
+                _d0, _d1, _d2, _d3, _d4, _d5, _d6, _d7, _d8, _d9, _d10 = bond_force_pair(j, nb, i, pi, qi, c, dt)
+                a0 += _d0
+                a1 += _d1
+                a2 += _d2
+                a0 += _d3
+                a1 += _d4
+                a2 += _d5
+                pv += _d6
+                a0 += _d7
+                a1 += _d8
+                a2 += _d9
+                ph += _d10
+        A = (a0, a1, a2, pv, ph)
+        bond_force_out(i, A, dt, nb, acc, hg_power, hg_work, visc_power)
+
+
+@njit(cache=True, parallel=True)
+def tl_strain_pass(F, skip, scratch):
+    """The Green strain norm |E|_F (physics/total_lagrangian.green_strain_norm) of each
+    particle not in skip (N,) uint8 into scratch (N,); F (N, 3, 3)."""
+    _n = F.shape[0]
+    for i in prange(_n):
+        strain_norm(i, F, skip, scratch)

@@ -15,6 +15,7 @@ from .physics import approximation as ap
 from .physics import mls_pairs as ml
 from .physics import renormalized as rn
 from .physics import stabilization as st
+from .physics import tl_pairs as tl
 
 _M = ("m00", "m01", "m02", "m10", "m11", "m12", "m20", "m21", "m22",
       "l00", "l01", "l02", "l10", "l11", "l12", "l20", "l21", "l22")
@@ -248,8 +249,143 @@ GRADIENT = Pass(
     fastmath=False,
 )
 
+_MUW = tuple(f"{k}{a}{b}" for k in "muw" for a in range(3) for b in range(3))
+_FINV = tuple(f"i{a}{b}" for a in range(3) for b in range(3))
+
+TL_DEFORMATION = Pass(
+    name="tl_deformation_pass",
+    doc="""Per particle i (not skipped), over its active reference bonds j (records: ref
+    Reference, pts Particles (rho and vol written), pairs Pairs, kern Kernel, ice IceFields
+    (updated), law Law, out TLFieldsOut (C, F, dF, L, Q, cut written), work Work):
+
+    M_i  = sum_j V0_j (X_j - X_i) (x) g_ij,       C_i = M_i^{-T}  (physics/gradient.py;
+           the corrected gradient C_i g_ij is exact for linear fields, 2D: x-y block only),
+    F_i  = I + [sum_j V0_j (u_j - u_i) (x) g_ij] C_i^T   (= sum_j V0_j (x_j - x_i) (x) C_i g_ij
+           in exact arithmetic; the displacement form gives F = I to round-off at t = 0),
+    dF_i = [sum_j V0_j (v_j - v_i) (x) g_ij] C_i^T,
+    J_i  = det F_i, L_i = dF_i F_i^{-1}, rho_i = rho0_i / J_i, V_i = m_i / rho_i = V0_i J_i,
+    sigma_i from the shared stress update (Jaumann rate, J2 return, failure, with the stress,
+    plastic and crushed-layer work, as the symmetric formulation does),
+    P_i  = J_i sigma_i F_i^{-T} (first Piola-Kirchhoff), Q_i = P_i C_i (Q_out, the stress
+           carried into tl_force_pass; Q_i g_ij = P_i (C_i g_ij)).
+
+    Invalid particle: no active bond left, or J_i outside (j_min, j_max): its reference map is
+    meaningless; it gets zero stress, zero Q and L, cut[i] = 1 and failed = newly_failed = 1
+    (its density/volume keep their last valid values). The caller removes cut particles from
+    the sums from the next step on. Skipped particles get C = I and zero L and Q; F keeps its
+    last value. Fd_out holds dF (zero for skipped and invalid particles): since F is linear in
+    the positions and the leapfrog drift is x^{n+1} = x^n + dt v^{n+1/2}, F^n = F^{n+1} - dt dF
+    exactly (used by the hourglass energy bookkeeping of tl_force_pass).
+    The bonds are the active ones (j not skipped, 0 < r0 < support) of the support list
+    (sph/support.py, rebuilt when the skip mask changes), which tl_force_pass reads too.""",
+    args=("ref", "pts", "pairs", "kern", "ice", "law", "dt", "out", "work"),
+    bind={"X": "ref.X", "rho0": "ref.rho0", "j_min": "ref.j_min", "j_max": "ref.j_max",
+          "x": "pts.x", "v": "pts.v", "mass": "pts.mass", "rho": "pts.rho", "vol": "pts.vol",
+          "skip": "pts.skip", "pair_n": "pairs.n", **_KERNEL, "sigma": "ice.sigma",
+          "failed": "ice.failed", "newly_failed": "ice.newly_failed", "C_out": "out.C",
+          "F_out": "out.F", "Fd_out": "out.Fd", "L_out": "out.L", "Q_out": "out.Q",
+          "cut": "out.cut"},
+    count="X.shape[0]",
+    setup=tl.gradient_constant,
+    start=(tl.reference_start,),
+    sweeps=(Sweep(tl.reference_pair, _MUW, when="not skip[i]"),),
+    groups={"kc": ("inv_h", "cg", "kind"), "jr": ("j_min", "j_max"),
+            "Xi": ("Xi0", "Xi1", "Xi2"), "ui": ("ui0", "ui1", "ui2"),
+            "vi": ("vi0", "vi1", "vi2"), "MUW": _MUW, "Finv": _FINV},
+    finish=(tl.skipped_fields, tl.deformation_gradient, tl.validity, tl.deformation_rate,
+            tl.reference_stress_update, tl.carried_piola),
+)
+
+TL_PACK = Pass(
+    name="tl_pack_pass",
+    doc="""nb[i] = the neighbour record of particle i (physics/tl_pairs.NB_*: Q_i, F_i, dF_i,
+    x_i, v_i, X_i, m_i, rho_i, V0_i = m_i / rho0_i and the hourglass weight hg_i: 0 where
+    stab = 0 or i is cut, else physics/total_lagrangian.hourglass_weight of its state, 1 for
+    elastic ice, the tangent share for ice that flows); records: ref Reference, pts
+    Particles, fields TLFieldsOut (read), ice IceFields (read), law Law, hg Hourglass, nb
+    (N, NB_WIDTH) out. Why: tl_force_pass reads 40 numbers of each bond's far end j; from
+    nine arrays they lie on about a dozen cache lines, from one row on five.""",
+    args=("ref", "pts", "fields", "ice", "law", "hg", "nb"),
+    bind={"X": "ref.X", "rho0": "ref.rho0", "x": "pts.x", "v": "pts.v", "mass": "pts.mass",
+          "rho": "pts.rho", "Q": "fields.Q", "F": "fields.F", "Fd": "fields.Fd",
+          "cut": "fields.cut", "sigma": "ice.sigma", "eps_p": "ice.eps_p",
+          "crush": "ice.crush", "failed": "ice.failed", "mat": "law.table", "ids": "law.ids",
+          "mode": "law.mode", "stab": "hg.stab"},
+    count="X.shape[0]",
+    finish=(tl.pack_kinematics, tl.pack_hourglass),
+    fastmath=False,
+)
+
+TL_FORCE = Pass(
+    name="tl_force_pass",
+    doc="""Per particle i (not skipped), over its active reference bonds j (nb (N, NB_WIDTH) the
+    neighbour records of tl_pack_pass, skip (N,) uint8 the rows not formed; records: pairs
+    Pairs, kern Kernel, law Law, visc Viscosity, hg Hourglass (its power and work written),
+    out Rates (acc_i, visc_power_i)):
+
+    stress (adjoint of dF in tl_deformation_pass, from the internal power
+    sum_i V0_i P_i : dF_i = sum_i sum_j V0_i V0_j (v_j - v_i) . P_i C_i g_ij):
+
+        m_i a_i = sum_j V0_i V0_j (Q_i + Q_j) g_ij      (Q = P C, g_ji = -g_ij)
+
+    antisymmetric in (i, j); its power is -sum_i V0_i P_i : dF_i = -sum_i V_i sigma_i : L_i,
+    exactly minus the stress power booked in e_int (semi-discrete energy balance);
+
+    hourglass (Ganzenmueller 2015, LAMMPS TLSPH), weighted by the state of both ends
+    (w = hourglass_weight, in the records: 1 elastic, the tangent share while the ice flows,
+    0 for a cut particle or a failed one without a stress):
+
+        eps_ij = 1/2 (F_i + F_j)(X_j - X_i) - (x_j - x_i),
+        kappa_ij = w_i w_j stab E V0_i V0_j W0_ij / max(r0, HG_R_FLOOR h)^2,
+        m_i a_i += -kappa_ij eps_ij
+
+    (eps_ji = -eps_ij: antisymmetric; zero for any linear map x = A X + b, so no force under
+    uniform deformation or rigid motion); its power, the rate at which it takes kinetic energy,
+    hg_i = 1/2 sum_j kappa_ij eps_ij . (v_i - v_j), is not sign-definite (a penalty force stores
+    and returns energy) and is added to visc_power_i (the protocol's "viscosity and
+    stabilisation" power) so that the energy account closes; hg_work_i += dt hg_i (J);
+
+    Monaghan viscosity in the current configuration with the reference kernel derivative,
+    directed along the current pair vector (LAMMPS TLSPH): e_ij = W'(r0) dx / |dx|,
+    Pi_ij = monaghan_pi(v_ij . dx, |dx|^2, h, c, (rho_i + rho_j)/2, alpha, beta) (rho current),
+
+        a_i += -sum_j m_j Pi_ij e_ij,   visc_power_i = 1/2 m_i sum_j m_j Pi_ij v_ij . e_ij >= 0
+
+    (central, antisymmetric; v_ij = v_i - v_j). The bond function has no branch (the
+    hourglass condition is the factor hg_i hg_j of the records' weights). A current pair
+    distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
+    (v_ij . dx = 0).""",
+    args=("nb", "skip", "pairs", "kern", "law", "visc", "hg", "dt", "out"),
+    bind={**_KERNEL, "mat": "law.table", "alpha": "visc.alpha", "beta": "visc.beta",
+          "stab": "hg.stab", "E": "hg.E", "hg_power": "hg.power", "hg_work": "hg.work",
+          "acc": "out.acc", "visc_power": "out.power"},
+    count="nb.shape[0]",
+    setup=tl.bond_force_constants,
+    start=(tl.bond_force_start,),
+    sweeps=(Sweep(tl.bond_force_pair, ("a0", "a1", "a2", "a0", "a1", "a2", "pv", "a0", "a1", "a2",
+                                  "ph"), when="not skip[i]"),),
+    groups={"c": ("h", "inv_h", "cg", "cw", "kind", "c0", "alpha", "beta", "tiny", "r_floor",
+                  "stab", "E"),
+            "pi": ("mi", "v0i", "inv_mi", "Xi0", "Xi1", "Xi2", "xi0", "xi1", "xi2", "vi0",
+                   "vi1", "vi2", "rhoi", "hg_i"),
+            "qi": tuple(f"qi{a}{b}" for a in range(3) for b in range(3)),
+            "A": ("a0", "a1", "a2", "pv", "ph")},
+    finish=(tl.bond_force_out,),
+)
+
+TL_STRAIN = Pass(
+    name="tl_strain_pass",
+    doc="""The Green strain norm |E|_F (physics/total_lagrangian.green_strain_norm) of each
+    particle not in skip (N,) uint8 into scratch (N,); F (N, 3, 3).""",
+    args=("F", "skip", "scratch"),
+    count="F.shape[0]",
+    finish=(tl.strain_norm,),
+    fastmath=False,
+)
+
 PASSES = (DEFORMATION_STRESS, STABILIZATION, CORRECTED_STRESS, MOMENTUM, ARTIFICIAL_STRESS,
-          MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE, INTERPOLATION, GRADIENT)
+          MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE, INTERPOLATION, GRADIENT,
+          TL_DEFORMATION, TL_PACK, TL_FORCE, TL_STRAIN)
 
 
 def main() -> int:

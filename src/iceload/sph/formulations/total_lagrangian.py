@@ -7,7 +7,7 @@ VerletSearch(support, 0) on X, and W0_ij, g_ij = grad_X W0_ij do not change unti
 is updated (below); h = model.sph.h.
 The solver's current-configuration Verlet list (``nlist``) is ignored.
 
-Passes in order, every step (sph/tl_loops.py, one skip snapshot for both):
+Passes in order, every step (sph/passes.py, TL_*; one skip snapshot for both):
 
 1. ``deformation`` (tl_deformation_pass): correction C_i = M_i^{-T},
    M_i = sum_j V0_j (X_j - X_i) (x) g_ij (V0 = m / rho0; exact for linear fields, the same
@@ -90,13 +90,21 @@ import numpy as np
 from ...constitutive.failure import leaving_sums
 from ...neighbors.verlet import VerletSearch
 from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOut
+from ..generated_passes import tl_deformation_pass, tl_force_pass, tl_pack_pass, tl_strain_pass
+from ..physics.tl_pairs import NB_WIDTH
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
 from ..symmetry import no_sync, rows_mask
-from ..tl_loops import NB_WIDTH, tl_deformation_pass, tl_force_pass, tl_max_strain, tl_pack_pass
 
 J_MIN = 0.1
 J_MAX = 10.0
+
+
+def tl_max_strain(F, skip, scratch) -> float:
+    """The largest Green strain norm of the particles not in ``skip`` (scratch (N,) is
+    overwritten)."""
+    tl_strain_pass(F, skip, scratch)
+    return float(scratch.max()) if scratch.shape[0] else 0.0
 
 
 @dataclass

@@ -4,7 +4,7 @@
   tuple, so the loop drivers keep everything in registers);
 - ``youngs_modulus(K, G)``: E = 9 K G / (3 K + G), the stiffness of the hourglass penalty;
 - ``hourglass_coefficient``: kappa_ij = stab E V0_i V0_j W0(r0) / r0^2 (N/m), Ganzenmueller
-  (2015) / LAMMPS TLSPH scaling of the zero-energy-mode penalty (see tl_loops.tl_force_pass);
+  (2015) / LAMMPS TLSPH scaling of the zero-energy-mode penalty (see sph/passes.TL_FORCE);
 - ``green_strain_norm``: |E|_F of the Green-Lagrange strain E = (F^T F - I) / 2, the measure of
   how far a particle has deformed from its reference (zero under any rotation);
 - ``hourglass_weight``: the share of the intact elastic stiffness that the hourglass penalty
