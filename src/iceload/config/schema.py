@@ -14,7 +14,7 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 
 from ..failure_modes import FAILURE_MODES
 from .bounds import (CFL_MIN, MAX_DENSITY, MAX_DIAMETER, MAX_FRICTION, MAX_GRAVITY,
-                     MAX_HEIGHT, MAX_MODULUS, MAX_TIME, MIN_DENSITY, MIN_MODULUS, Height, Speed,
+                     MAX_HEIGHT, MAX_MASS_SCALE, MAX_MODULUS, MAX_TIME, MIN_DENSITY, MIN_MODULUS, Height, Speed,
                      _Section)
 from .ice_sections import IceSection
 from .methods import METHOD_NAMES, METHODS, method_spec, registered
@@ -249,6 +249,11 @@ class MethodSection(_Section):
         4, ge=1, le=31, description="Gray et al. n of (W/W(dp))^n; an integer, applied by "
         "multiplications in the branch-free pair loop")
     neighbor_skin: float = Field(0.2, gt=0.0, le=1.0, description="Verlet skin as a fraction of h")
+    mass_scale: float = Field(
+        1.0, ge=1.0, le=MAX_MASS_SCALE,
+        description="SPH mass scaling: every particle's mass and density this many times the "
+                    "ice's (1 = off), so the step grows as its square root; weight and buoyancy "
+                    "stay the physical ones (docs/time-step.md); FEM has method.fem.mass_scaling")
     # each method's own options table ([method.symmetric], [method.mls], ...)
     symmetric: SymmetricOptions = SymmetricOptions()
     total_lagrangian: TotalLagrangianOptions = TotalLagrangianOptions()
@@ -404,6 +409,8 @@ class CaseConfig(_Section):
         if self.ice.regions and not spec.is_sph:
             raise ValueError(f"ice.regions with method.name = {spec.name!r}: a second material "
                              "is for the SPH formulations only (the mesh's elements have one)")
+        if self.method.mass_scale != 1.0:
+            self._check_mass_scale(spec)
         if self.time.cfl > spec.cfl_max:
             raise ValueError(f"time.cfl = {self.time.cfl:g} with method.name = {spec.name!r}: "
                              f"the {spec.label} step is stable up to {spec.cfl_max:g}"
@@ -427,6 +434,17 @@ class CaseConfig(_Section):
         if self.case.symmetry == "xz":
             self._check_symmetry()
         return self
+
+    def _check_mass_scale(self, spec) -> None:
+        """Where the SPH mass scaling would change what the run is for, it is refused."""
+        s = self.method.mass_scale
+        if not spec.is_sph:
+            raise ValueError(f"method.mass_scale = {s:g} with method.name = {spec.name!r}: it "
+                             "scales SPH particles; FEM's lever is method.fem.mass_scaling")
+        if self.structure.model is StructureModel.OSCILLATOR:
+            raise ValueError(f"method.mass_scale = {s:g} with structure.model = 'oscillator': "
+                             "the ice's inertia against a vibrating structure is what such a "
+                             "run is for; run it unscaled (method.mass_scale = 1)")
 
     def _check_symmetry(self) -> None:
         """What case.symmetry = 'xz' needs of the case itself (the structure's mesh is

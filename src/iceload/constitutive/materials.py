@@ -6,7 +6,7 @@ The column indices are generated from the dataclass field order (one source of t
 from __future__ import annotations
 
 import math
-from dataclasses import astuple, dataclass, fields
+from dataclasses import astuple, dataclass, fields, replace
 
 import numpy as np
 from numba import njit
@@ -51,6 +51,14 @@ class IceMaterial:
                    max_von_mises=vm,
                    sound_speed=p_wave_speed(mat.youngs_modulus, mat.poisson_ratio, mat.density),
                    **extra)
+
+    def mass_scaled(self, scale: float) -> "IceMaterial":
+        """The material of a mass-scaled model: density ``scale`` times, the P-wave speed
+        1/sqrt(scale) times (c = sqrt(M / rho)); the stiffnesses and strengths unchanged."""
+        if scale == 1.0:
+            return self
+        return replace(self, density=self.density * scale,
+                       sound_speed=self.sound_speed / math.sqrt(scale))
 
     def pack(self) -> np.ndarray:
         return np.array(astuple(self), dtype=np.float64)

@@ -103,6 +103,11 @@ def check_case(case) -> None:
     if case.ice.regions:
         raise CaseError(f"ice.regions ({len(case.ice.regions)}): the LS-DYNA export writes one "
                         "ice material (one part); export without the regions")
+    if case.method.mass_scale != 1.0:
+        raise CaseError(f"method.mass_scale = {case.method.mass_scale:g}: the LS-DYNA export "
+                        "writes the ice at its own mass (its mass scaling, DT2MS, is written "
+                        "for FEM's method.fem.mass_scaling only); export with --set "
+                        "method.mass_scale=1")
     name = _value(case.method.name)
     if name not in FORM and name != "fem":
         raise CaseError(f"method.name = {name!r}: no LS-DYNA counterpart is known for it "

@@ -167,7 +167,14 @@ def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.
     dim = s.dim
     dx = case.ice.spacing
     sph = None
+    scale = 1.0
+    materials = s.materials or (s.material,)
     if mesh_length is None:
+        # SPH mass scaling (method.mass_scale): every particle's mass and its material's
+        # density s times, so the P-wave speed and with it the step's limit go as 1/sqrt(s)
+        scale = float(case.method.mass_scale)
+        materials = tuple(m.mass_scaled(scale) for m in materials)
+        mass = np.asarray(mass, dtype=np.float64) * scale
         kind = kernel_code(case.method.kernel)
         h = case.smoothing_length
         sph = SPHSettings(dim=dim, kernel=kind, h=h, support=support_factor(kind) * h,
@@ -177,10 +184,10 @@ def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.
     return Model(
         dim=dim, dt_length=0.5 * sph.support if sph is not None else mesh_length,
         spacing=dx, position0=np.ascontiguousarray(position0, dtype=np.float64),
-        mass=np.ascontiguousarray(mass, dtype=np.float64), density0=s.material.density,
+        mass=np.ascontiguousarray(mass, dtype=np.float64), density0=materials[0].density,
         boundary=np.ascontiguousarray(boundary, dtype=np.uint8),
-        material=s.material,
-        material_table=pack_table(s.materials or (s.material,)),
+        material=materials[0],
+        material_table=pack_table(materials),
         material_ids=np.ascontiguousarray(material_ids if material_ids is not None else
                                           np.zeros(position0.shape[0], np.uint8)),
         failed_mode=failed_mode_code(case.method.failed_particles),
@@ -199,6 +206,7 @@ def point_model(s: Setup, position0: np.ndarray, mass: np.ndarray, boundary: np.
         removed_at_start=s.removed,
         sph=sph,
         symmetry=case.case.symmetry == "xz",
+        mass_scale=scale,
     )
 
 

@@ -83,6 +83,12 @@ class Model:
     # the formulation's model of a half (sph/symmetry.py): its last mirror_rows particles are
     # mirror images, whose own pair sums the passes do not form (sync fills their rows)
     mirror_rows: int = 0
+    # SPH mass scaling (method.mass_scale = s >= 1): mass, density0, the material table's and
+    # ``material``'s densities are s times the ice's, its P-wave speeds 1/sqrt(s) times;
+    # the passes' records see a model whose every density (the water's too) is s times and
+    # whose gravity is 1/s times, so every force (weight, buoyancy, stress) is the physical
+    # one and every inertia s times it (docs/time-step.md)
+    mass_scale: float = 1.0
 
     @property
     def num_particles(self) -> int:
@@ -113,9 +119,18 @@ class Model:
 
     @cached_property
     def environment_record(self) -> Environment:
+        """The surroundings as the kick takes them: with mass scaling s, gravity / s and the
+        water's density * s, so that a particle of s times its mass feels its own weight and
+        the buoyancy of the water it displaces (rho g, the hydrostatic pressure, unchanged)."""
         env = self.surroundings
-        return Environment(env.gravity, env.water, env.water_density,
+        s = self.mass_scale
+        return Environment(env.gravity / s, env.water, env.water_density * s,
                            self.spacing ** self.dim, self.spacing)
+
+    @property
+    def physical_mass(self) -> np.ndarray:
+        """(N,) the points' own masses (kg): ``mass`` without the mass scaling."""
+        return self.mass / self.mass_scale if self.mass_scale != 1.0 else self.mass
 
 
 def ramp_factor(t: float, ramp: float) -> float:

@@ -86,7 +86,9 @@ def mirror_rows(case: CaseConfig) -> int:
 
 def step_count(case: CaseConfig) -> int:
     mat = case.ice.material
-    c = p_wave_speed(mat.youngs_modulus, mat.poisson_ratio, mat.density)
+    # SPH mass scaling (method.mass_scale) makes the density s times (1 for FEM: refused)
+    c = p_wave_speed(mat.youngs_modulus, mat.poisson_ratio,
+                     mat.density * case.method.mass_scale)
     drift = sum(v * v for v in case.relative_drift) ** 0.5
     h_dt = 0.5 * support_factor(kernel_code(case.method.kernel)) * case.smoothing_length
     steps = int(min(case.time.end / (case.time.cfl * h_dt / (c + drift)), 1e18)) + 1

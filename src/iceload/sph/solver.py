@@ -72,10 +72,15 @@ class SPHSolver(PointKinematics):
 
     def summary(self, state) -> dict:
         """The method's own summary fields: the formulation's (its ``summary()``, if it has
-        one) and, with a symmetry plane, its mirror particles and how many real particles it
-        reflected back across the plane."""
+        one), the mass scaling (its factor, the mass it adds in kg and as a fraction of the
+        ice's) and, with a symmetry plane, its mirror particles and how many real particles
+        it reflected back across the plane."""
         own = getattr(self.formulation, "summary", None)
         out = dict(own()) if own is not None else {}
+        m = self.model
+        added = float(m.mass.sum() - m.physical_mass.sum())
+        out.update(mass_scale=m.mass_scale, added_mass=added,
+                   added_mass_fraction=added / float(m.physical_mass.sum()))
         if self.plane is not None:
             out.update(mirror_particles=self.plane.num_ghosts,
                        symmetry_reflected=self.plane.crossed)
