@@ -8,7 +8,7 @@ from functools import cached_property
 import numpy as np
 
 from ..constitutive.materials import MAT_DENSITY, IceMaterial, max_sound_speed
-from ..records import Environment, IceFields, Kernel, Law, Penalty, Viscosity, Work
+from ..records import ContactOut, Environment, IceFields, Kernel, Law, Penalty, Viscosity, Work
 
 
 @dataclass(frozen=True)
@@ -186,6 +186,12 @@ class Control:
 
 @dataclass
 class State:
+    """What changes during a run: one flat record of per-point arrays (plus the method's own
+    fields in ``own``), each field named once, so that the checkpoint, the mirror plane and
+    the writers walk the fields by name. Its owners read it through records of their own,
+    views of these arrays (``ice_fields``: the ice's stress state; ``work_record``: the
+    cumulative works; ``contact_record``: the contact's fields); docs/design-notes.md says
+    why the arrays are not split into nested records."""
     t: float
     step: int
     position: np.ndarray         # (N, 3)
@@ -222,6 +228,11 @@ class State:
     def work_record(self) -> Work:
         """The cumulative works as the passes take them (records.Work, the state's arrays)."""
         return Work(self.stress_work, self.plastic_work, self.crushed_work)
+
+    def contact_record(self) -> ContactOut:
+        """The contact's fields as its pass writes them (records.ContactOut, the state's
+        arrays): force on each point, contact point, face touched."""
+        return ContactOut(self.contact_force, self.contact_point, self.contact_face)
 
     @classmethod
     def initial(cls, model: Model, velocity: np.ndarray, sph: bool = True) -> "State":

@@ -8,7 +8,7 @@ sdf_arrays), ``p_ext``, ``p_contact`` (per-point work arrays), ``work_external``
 from __future__ import annotations
 
 from ..contact.loops import contact_pass, surface_record
-from ..records import ContactOut, Power
+from ..records import Power
 from .integrator import kick
 
 
@@ -20,8 +20,7 @@ class PointKinematics:
         s = self.structure
         contact_pass(state.position, state.velocity, m.mass if mass is None else mass, ignore,
                      surface_record(s, self._grid),
-                     m.penalty_record, dt,
-                     ContactOut(state.contact_force, state.contact_point, state.contact_face))
+                     m.penalty_record, dt, state.contact_record())
 
     def _kick(self, state, band_velocity, half_dt, after):
         """Half kick; the band gets ``band_velocity`` (control.band_velocity at mid-step)."""

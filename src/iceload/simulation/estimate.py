@@ -49,6 +49,7 @@ class Estimate:
     wall_s: float
     threads: int
     checkpoint_bytes: float = 0.0
+    levers: tuple = ()           # the work levers in force, one phrase each (work_levers)
 
     @property
     def work(self) -> float:
@@ -56,7 +57,9 @@ class Estimate:
         return float(self.particles) * float(self.steps)
 
     def line(self) -> str:
-        return (f"{_count(self.particles)} particles, ~{_count(self.steps)} steps, memory ~"
+        levers = "; ".join(self.levers) if self.levers else "none"
+        return (f"{_count(self.particles)} particles, ~{_count(self.steps)} steps "
+                f"(~{self.work:.2g} particle-steps; work levers: {levers}), memory ~"
                 f"{_size(self.memory_bytes)}, frames ~{_size(self.disk_bytes)}"
                 + (f", checkpoint ~{_size(self.checkpoint_bytes)}" if self.checkpoint_bytes
                    else "") + ", wall ~"
@@ -95,6 +98,17 @@ def step_count(case: CaseConfig) -> int:
     return min(steps, case.time.max_steps) if case.time.max_steps else steps
 
 
+def work_levers(case: CaseConfig) -> tuple:
+    """The settings in force that cut a run's work (docs/time-step.md), one phrase each."""
+    out = []
+    s = case.method.mass_scale
+    if s != 1.0:
+        out.append(f"method.mass_scale = {s:g} (the step ~{math.sqrt(s):.3g}x)")
+    if case.method.name == "fem" and case.method.fem.mass_scaling > 0.0:
+        out.append(f"method.fem.mass_scaling = {case.method.fem.mass_scaling:g} (selective)")
+    return tuple(out)
+
+
 def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
     import numba
     threads = int(threads or numba.get_num_threads())
@@ -110,7 +124,7 @@ def estimate(case: CaseConfig, threads: int | None = None) -> Estimate:
     return Estimate(n, steps, FIXED_BYTES + BYTES_PER_PARTICLE * work,
                     FRAME_BYTES_PER_PARTICLE * n * frames, work * steps / rate, threads,
                     CHECKPOINT_BYTES_PER_PARTICLE * n if case.time.checkpoint_interval > 0
-                    else 0.0)
+                    else 0.0, work_levers(case))
 
 
 def check_fits(est: Estimate, out_dir=None, force: bool = False) -> None:
