@@ -223,6 +223,19 @@ def test_estimate_before_allocating():
     assert est.memory_bytes < 1e9 and est.wall_s > 0
 
 
+def test_the_run_measures_its_own_rate_after_its_first_steps():
+    """RateProbe: particle-steps over the measured span / its wall time, and the steps left
+    from (t_end - t) / dt; the line comes once, at the end of the span."""
+    from iceload.simulation.estimate import RateProbe
+    probe = RateProbe(units=1000, first_step=5, estimate_wall=10.0, warm=20, span=200)
+    lines = [probe.tick(step, 0.1, 1e-4, 1.1, wall=0.01 * step) for step in range(5, 400)]
+    shown = [x for x in lines if x is not None]
+    assert len(shown) == 1
+    assert probe.rate == pytest.approx(1000 * 200 / 2.0)       # 200 steps in 2 s
+    # 10,000 steps left of 1,000 particles at 1e5 particle-steps/s: 100 s
+    assert "~10,000 steps" in shown[0] and "~1.67 min to the end" in shown[0]
+
+
 def test_a_case_too_big_for_the_machine_exits_2_before_allocating(capsys):
     rc = main(["run", "paper-smooth", "--quiet", "--set", "ice.spacing=0.005"])
     assert rc == 2

@@ -158,3 +158,46 @@ def test_structure_csv_follows_the_prescribed_motion(moving_and_drifting):
     assert s["ux"][after] == pytest.approx(-1.5 * (t[after] - 0.01), rel=1e-7)
     assert np.abs(s["uy"]).max() == 0.0 and np.abs(s["vz"]).max() == 0.0
     assert s["ice_Fx"] == pytest.approx(moving.loads["Fx"], rel=1e-7, abs=1e-3)
+
+
+def _beam(subcycle):
+    case = iceload.load_case("paper-smooth", {"ice.spacing": 0.25, "ice.length": 4.0,
+                                              "ice.width": 4.0, "ice.gap": 1.0,
+                                              "structure.beam.subcycle": subcycle})
+    model, state, control, structure = build(case)
+    state.contact_force[:] = 0.0
+    state.contact_face[:] = -1
+    state.contact_face[0] = 0
+    state.contact_force[0] = (-1.0e6, 0.0, 0.0)        # on the ice: the column gets +x
+    state.contact_point[0] = (-1.0, 0.0, 0.0)          # on its face, at the waterline
+    return structure, state
+
+
+def test_a_subcycled_column_steps_past_its_limit_and_keeps_its_dynamics():
+    """A sudden 1 MN at the waterline, the ice's step 6.5 times the column's explicit limit:
+    the subcycled column (7 steps of its own in each) swings about its static deflection at
+    its first natural frequency (the displacement's mean over whole periods within 2 % of the
+    static one, the period within 2 % of 1 / f1), and reports its substeps; without
+    subcycling it limits the step, and the same step would be past its limit."""
+    structure, state = _beam(True)
+    col = structure.column
+    limit = col.stable_dt()
+    assert structure.stable_dt() == math.inf
+    assert _beam(False)[0].stable_dt() == pytest.approx(limit)
+    dt = 6.5 * limit
+    loads = col.distribute(state.contact_point[:1], -state.contact_force[:1])
+    static = col.lateral_offset(col.static_state(loads), 0.0)[0]
+    f1 = col.natural_frequencies(1)[0]
+    n = int(round(4.0 / (f1 * dt)))              # four periods
+    xs = np.empty(n)
+    for k in range(n):
+        structure.advance(state, dt)
+        xs[k] = structure.pose[0]
+    assert structure.max_substeps == 7
+    assert np.all(np.isfinite(xs))
+    t = (np.arange(n) + 1) * dt
+    period = 1.0 / f1
+    whole = t <= 4.0 * period
+    assert xs[whole].mean() == pytest.approx(static, rel=0.02)
+    up = np.flatnonzero((xs[:-1] < static) & (xs[1:] >= static))    # upward crossings
+    assert np.diff(t[up]).mean() == pytest.approx(period, rel=0.02)

@@ -278,6 +278,10 @@ class BeamSection(_Section):
     damping_ratio: float = Field(0.0, ge=0.0, lt=1.0,
                                  description="stiffness-proportional damping at the first mode")
     added_mass: float = Field(0.0, ge=0.0, le=1.0e7, description="kg/m of column, e.g. internal water")
+    subcycle: bool = Field(False, description="the column takes as many steps of its own as "
+                           "its explicit limit needs within each step of the ice, the ice's "
+                           "load held over it, so the column no longer limits the ice's step "
+                           "(docs/time-step.md)")
 
 
 class OscillatorSection(_Section):

@@ -174,3 +174,33 @@ def _duration(s: float) -> str:
     if s >= 60:
         return f"{s / 60:.3g} min"
     return f"{s:.2g} s"
+
+
+class RateProbe:
+    """The run's own rate, measured on the machine it runs on: over ``span`` steps once
+    ``warm`` steps have passed (the first ones compile and fill caches), then the time to the
+    end from it, one line beside the start's estimate (which assumes a rate measured on the
+    development machine, and can be several times off on another host)."""
+
+    def __init__(self, units: int, first_step: int, estimate_wall: float,
+                 warm: int = 20, span: int = 200):
+        self.units = units
+        self.start = first_step + warm
+        self.stop = first_step + warm + span
+        self.estimate_wall = estimate_wall
+        self.t0 = None
+        self.rate = None                 # particle-steps per second, once measured
+
+    def tick(self, step: int, t: float, dt: float, t_end: float, wall: float) -> str | None:
+        """Called after each step (``wall``: perf_counter); the line to show, once."""
+        if step == self.start:
+            self.t0 = wall
+        elif step == self.stop and self.t0 is not None and wall > self.t0:
+            self.rate = self.units * (self.stop - self.start) / (wall - self.t0)
+            left = max(t_end - t, 0.0) / dt if dt > 0.0 else 0.0
+            return (f"measured {self.rate / 1e6:.3g} M particle-steps/s over steps "
+                    f"{self.start}-{self.stop}: ~{_duration(left * self.units / self.rate)} "
+                    f"to the end (~{_count(int(left))} steps; the start's estimate was "
+                    f"~{_duration(self.estimate_wall)} for the whole run)")
+        return None
+

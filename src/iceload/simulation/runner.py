@@ -307,6 +307,10 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                    dynamic_ncols=True,
                    bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}]{postfix}")
     stop_checkpoint = False
+    probe = None
+    if bar is not None:       # the rate on this machine, from the run's own first steps
+        from .estimate import RateProbe, estimate
+        probe = RateProbe(solver.num_units, state.step, estimate(case, threads).wall_s)
     try:
         while state.t < t_end * (1.0 - 1e-12):
             if signals is not None and signals.received is not None:
@@ -369,6 +373,10 @@ def _run_case(case: CaseConfig, out: Path, progress: bool = False, threads=None,
                     state.t >= loop.next_checkpoint - 1e-9 * ckpt_dt:
                 loop.next_checkpoint = next_multiple(state.t + 1e-9 * ckpt_dt, ckpt_dt)
                 save_checkpoint("interval")
+            if probe is not None:
+                line = probe.tick(state.step, state.t, dt_stable, t_end, time.perf_counter())
+                if line is not None:
+                    bar.write(f"iceload: {line}")
             if bar is not None and state.step - loop.shown_at >= 50:
                 loop.shown_at = state.step
                 bar.n = min(state.t, t_end)

@@ -18,6 +18,8 @@ degree of freedom, a mass on a linear spring and damper moving along the drift.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..contact.loops import ANALYTIC, GRID, accumulate_faces, accumulate_panels, support_reaction
@@ -163,6 +165,9 @@ class BeamStructure(RigidStructure):
         self.beam_state = self.column.initial_state()
         self._nodal = np.zeros((self.column.n_nodes, 6))
         self.peak_offset = 0.0          # largest horizontal displacement of the axis at z = 0
+        # structure.beam.subcycle: steps of its own within the ice's step
+        self.subcycle = bool(st.beam.subcycle)
+        self.max_substeps = 1
 
     def place(self, control, t: float) -> None:
         """Nothing: the column's base is clamped where it stands (its pose is its bending)."""
@@ -179,7 +184,9 @@ class BeamStructure(RigidStructure):
         return out
 
     def stable_dt(self) -> float:
-        return self.column.stable_dt()
+        """The column's explicit limit, or none when it subcycles (it then takes
+        ceil(dt / limit) steps of its own in each of the ice's)."""
+        return np.inf if self.subcycle else self.column.stable_dt()
 
     def advance(self, state, dt) -> None:
         touching = state.contact_face >= 0
@@ -193,7 +200,10 @@ class BeamStructure(RigidStructure):
             points = np.concatenate([points, points * flip])
             forces = np.concatenate([forces, forces * flip])
         loads = self.column.distribute(points, forces)
-        self.column.step(self.beam_state, loads, dt)
+        n = max(1, math.ceil(dt / self.column.stable_dt())) if self.subcycle else 1
+        self.max_substeps = max(self.max_substeps, n)
+        for _ in range(n):            # the ice's load held over its step
+            self.column.step(self.beam_state, loads, dt / n)
         ux, uy, rz = self.column.lateral_offset(self.beam_state, 0.0)
         vx, vy, wz = self.column.lateral_velocity(self.beam_state, 0.0)
         set_axis_pose(self.pose, (ux, uy, 0.0), rz, (vx, vy, 0.0), wz)
@@ -216,6 +226,7 @@ class BeamStructure(RigidStructure):
                            "mass_t": c.props.mass_per_length * c.length / 1e3,
                            "natural_frequencies_hz": [float(f) for f in
                                                       c.natural_frequencies(6)],
+                           "subcycle": self.subcycle, "max_substeps": self.max_substeps,
                            "peak_waterline_displacement_m": self.peak_offset}}
 
 
