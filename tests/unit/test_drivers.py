@@ -53,17 +53,23 @@ def _demo_passes():
         groups={"acc": ("count", "total", "wi")}, finish=(_store,)),)
 
 
+def _compiled(declarations, tmp_path, name):
+    """The module the template generates from ``declarations`` (functions of this file)."""
+    src = drivers.generate(declarations).replace(f"from {__name__} import",
+                                                 "from test_drivers_functions import")
+    (tmp_path / f"{name}.py").write_text(src.replace("cache=True", "cache=False"))
+    sys.modules["test_drivers_functions"] = sys.modules[__name__]
+    spec = importlib.util.spec_from_file_location(name, tmp_path / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def test_a_generated_pass_sums_and_maxes_over_the_list(tmp_path):
     """A small pass generated into a module of its own and compiled: per particle the number
     of pairs, the sum of the neighbours' weights, and the largest weight over itself and its
     neighbours where it has more than one pair (else its own), computed by hand."""
-    src = drivers.generate(_demo_passes()).replace(f"from {__name__} import",
-                                                   "from test_drivers_functions import")
-    (tmp_path / "demo_generated.py").write_text(src.replace("cache=True", "cache=False"))
-    sys.modules["test_drivers_functions"] = sys.modules[__name__]
-    spec = importlib.util.spec_from_file_location("demo_generated", tmp_path / "demo_generated.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _compiled(_demo_passes(), tmp_path, "demo_generated")
     from iceload.records import Pairs
     w = np.array([0.5, 2.0, 1.0, 3.0])
     lists = [[1, 2], [0], [], [0, 1, 2]]
@@ -76,6 +82,40 @@ def test_a_generated_pass_sums_and_maxes_over_the_list(tmp_path):
         assert out[i, 0] == len(nbrs)
         assert out[i, 1] == sum(w[k] for k in nbrs)
         assert out[i, 2] == (max([w[i]] + [w[k] for k in nbrs]) if len(nbrs) > 1 else w[i])
+
+
+@njit(cache=False, inline="always")
+def _hat_pair(i, j, x, h):
+    """A 1D hat kernel at the pair's mean smoothing length, (h_i + h_j) / 2."""
+    hij = 0.5 * (h[i] + h[j])
+    return max(0.0, 1.0 - abs(x[i] - x[j]) / hij) / hij
+
+
+@njit(cache=False, inline="always")
+def _store_sum(i, total, out):
+    out[i] = total
+
+
+def test_a_smoothing_length_per_particle_changes_the_pair_function_not_the_driver(tmp_path):
+    """Variable resolution: h from an array, read at i and j by the pair function; the
+    template and the neighbour list are the same. Against the sum by hand."""
+    decl = (drivers.Pass(name="variable_h_pass", doc="test", args=("x", "h", "pairs", "out"),
+                         sweeps=(drivers.Sweep(_hat_pair, ("total",)),),
+                         finish=(_store_sum,)),)
+    mod = _compiled(decl, tmp_path, "variable_h_generated")
+    from iceload.records import Pairs
+    x = np.array([0.0, 0.3, 0.5, 1.4])
+    h = np.array([0.4, 0.4, 0.8, 1.6])
+    lists = [[1, 2], [0, 2], [0, 1, 3], [2]]
+    n = np.array([len(nb) for nb in lists], dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(n)[:-1]]).astype(np.int64)
+    j = np.array([k for nb in lists for k in nb], dtype=np.int64)
+    out = np.zeros(4)
+    mod.variable_h_pass(x, h, Pairs(offsets, j, n), out)
+    for i, nbrs in enumerate(lists):
+        hand = sum(max(0.0, 1.0 - abs(x[i] - x[k]) / (0.5 * (h[i] + h[k])))
+                   / (0.5 * (h[i] + h[k])) for k in nbrs)
+        assert out[i] == pytest.approx(hand, rel=1e-14)
 
 
 def test_a_name_nothing_gives_is_refused_with_its_name():

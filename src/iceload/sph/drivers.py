@@ -39,7 +39,8 @@ The drivers are the only code that knows the neighbour layout (a CSR list: the p
 writes only particle i's entries, so the results do not depend on the schedule). Another
 backend (a GPU kernel per pass) would be another template over the same declarations. The
 pair functions read whatever they need of j by index, so a smoothing length per particle
-(h_i, h_j from an array) changes pair functions, not the drivers.
+(h_i, h_j from an array) changes pair functions, not the drivers (tests/unit/test_drivers.py
+generates such a pass and checks it by hand).
 """
 from __future__ import annotations
 
