@@ -116,3 +116,15 @@ def test_a_scaled_run_reports_its_added_mass_and_keeps_its_energy(tmp_path):
     assert s["added_mass"] == pytest.approx(3.0 * ice_mass, rel=1e-12)
     assert s["added_mass_fraction"] == pytest.approx(3.0, rel=1e-12)
     assert math.isfinite(s["energy_balance_error"]) and abs(s["energy_balance_error"]) < 0.01
+
+
+def test_the_scaling_warns_where_it_was_measured_to_move_the_loads():
+    """Off the smooth cylinder at any s, on it above the tested 4 (docs/time-step.md)."""
+    def warned(**over):
+        return [w for w in iceload.load_case("paper-smooth", over).warnings()
+                if "method.mass_scale" in w]
+    assert warned(**{"method.mass_scale": 4.0}) == []
+    assert warned() == []
+    assert len(warned(**{"method.mass_scale": 9.0})) == 1
+    ring = iceload.load_case("paper-ring", {"method.mass_scale": 2.0}).warnings()
+    assert any("'ring'" in w and "method.mass_scale" in w for w in ring)

@@ -32,5 +32,6 @@ MAX_DIAMETER = 1.0e3      # m: the structure's and add-ons' sizes
 MAX_HEIGHT = 1.0e4        # m: heights, offsets
 MAX_FRICTION = 5.0        # Coulomb coefficient (ice on steel: 0.01-0.3)
 MAX_MASS_SCALE = 100.0    # SPH mass scaling: 10x the step; the ice's rho v^2 still far below its strength
+MASS_SCALE_TESTED = 4.0   # the largest at which the smooth column's loads held (docs/time-step.md)
 Speed = Annotated[float, Field(ge=-MAX_SPEED, le=MAX_SPEED)]
 Height = Annotated[float, Field(ge=-MAX_HEIGHT, le=MAX_HEIGHT)]

@@ -14,7 +14,7 @@ from pydantic import BaseModel, Field, field_validator, model_validator
 
 from ..failure_modes import FAILURE_MODES
 from .bounds import (CFL_MIN, MAX_DENSITY, MAX_DIAMETER, MAX_FRICTION, MAX_GRAVITY,
-                     MAX_HEIGHT, MAX_MASS_SCALE, MAX_MODULUS, MAX_TIME, MIN_DENSITY, MIN_MODULUS, Height, Speed,
+                     MAX_HEIGHT, MAX_MASS_SCALE, MASS_SCALE_TESTED, MAX_MODULUS, MAX_TIME, MIN_DENSITY, MIN_MODULUS, Height, Speed,
                      _Section)
 from .ice_sections import IceSection
 from .methods import METHOD_NAMES, METHODS, method_spec, registered
@@ -485,6 +485,7 @@ class CaseConfig(_Section):
             out.append(f"time.cfl = {self.time.cfl:g} is above {spec.cfl_tested:g}, the largest "
                        f"step factor at which the {spec.label} loads were measured unchanged "
                        "(docs/time-step.md): watch the energy_balance_error")
+        out += self._mass_scale_warnings()
         layers = self.ice.thickness / self.ice.spacing
         if self.case.dimension == 3 and layers < PEAK_LAYERS - 0.05:     # 0.167 m: 2.99
             out.append(f"ice.spacing = {self.ice.spacing:g} puts {layers:.3g} particles through "
@@ -505,6 +506,30 @@ class CaseConfig(_Section):
                        "failure stress: it may crack with no contact at all; for a crushing "
                        "load use environment.gravity = 0 (as the validation runs do) or a "
                        "narrower sheet")
+        return out
+
+    def _mass_scale_warnings(self) -> list[str]:
+        """Where the SPH mass scaling was measured to move the loads (docs/time-step.md)."""
+        s = self.method.mass_scale
+        if s == 1.0:
+            return []
+        out = []
+        shape = self.structure.shape
+        if shape is not StructureShape.CYLINDER:
+            out.append(f"method.mass_scale = {s:g} with structure.shape = {shape.value!r}: on "
+                       "the study's add-ons the scaling moved the loads already at 4 (the "
+                       "ring's steady mean +13 %, its peak up to +32 %, the pyramids' up to "
+                       "+65 %; docs/time-step.md): where the ice bends, rides up and splits, "
+                       "those motions carry its inertia; compare with an unscaled run")
+        elif s > MASS_SCALE_TESTED:
+            out.append(f"method.mass_scale = {s:g} is above {MASS_SCALE_TESTED:g}, the largest "
+                       "factor at which the smooth column's loads were measured unchanged "
+                       "(the steady mean rose 7 % at 9; docs/time-step.md): the extruded "
+                       "crushed ice carries s times its inertia")
+        if self.environment.water:
+            out.append(f"method.mass_scale = {s:g} in water: weight and buoyancy stay the "
+                       "physical ones, but the sheet's heave and its flexural waves are "
+                       f"{s ** 0.5:.3g} times slower")
         return out
 
     def self_weight_stress(self) -> float | None:
