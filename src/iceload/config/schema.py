@@ -13,9 +13,9 @@ from enum import Enum
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from ..failure_modes import FAILURE_MODES
-from .bounds import (CFL_MIN, MAX_DENSITY, MAX_DIAMETER, MAX_FRICTION, MAX_GRAVITY,
-                     MAX_HEIGHT, MAX_MASS_SCALE, MASS_SCALE_TESTED, MAX_MODULUS, MAX_TIME, MIN_DENSITY, MIN_MODULUS, Height, Speed,
-                     _Section)
+from .bounds import (CFL_MIN, MASS_SCALE_TESTED, MAX_DENSITY, MAX_DIAMETER, MAX_FRICTION,
+                     MAX_GRAVITY, MAX_HEIGHT, MAX_MASS_SCALE, MAX_MODULUS, MAX_TIME, MIN_DENSITY,
+                     MIN_MODULUS, Height, Speed, _Section)
 from .ice_sections import IceSection
 from .methods import METHOD_NAMES, METHODS, method_spec, registered
 

@@ -32,7 +32,7 @@ def particle_fields(model, state) -> dict[str, np.ndarray]:
         "crushed_strain": state.crush[:, 0],
         "volumetric_strain": state.crush[:, 1],
         "failed": state.failed.astype(np.int32),
-        "density": state.density / getattr(model, "mass_scale", 1.0),   # the ice's own
+        "density": state.density / model.mass_scale,   # the ice's own (method.mass_scale)
         "contact_force": state.contact_force,
     }
 
