@@ -36,6 +36,7 @@ import common
 from iceload.contact.loops import ANALYTIC, sdf_arrays, signed_distances
 from iceload.model.builder import build
 from iceload.motion.points import PointKinematics
+from iceload.records import ContactOut
 from iceload.structure.structure import record_structure_loads
 from iceload.sph.formulations import make_formulation
 
@@ -51,6 +52,9 @@ def subset(model, structure, x, v, idx):
                             velocity=np.ascontiguousarray(v[idx]),
                             contact_force=np.zeros((n, 3)), contact_point=np.zeros((n, 3)),
                             contact_face=np.full(n, -1, dtype=np.int32))
+    # the contact's view of the State (model.State.contact_record)
+    state.contact_record = lambda: ContactOut(state.contact_force, state.contact_point,
+                                              state.contact_face)
     return solver, state, np.zeros(n, dtype=np.uint8)
 
 
