@@ -25,6 +25,8 @@ _FT = ("f0", "f1", "f2", "t00", "t01", "t02", "t10", "t11", "t12", "t20", "t21",
        "p_stab")
 _XV = {"xi": ("xi0", "xi1", "xi2"), "vi": ("vi0", "vi1", "vi2")}
 _KERNEL = {"h": "kern.h", "kind": "kern.kind", "dim": "kern.dim"}
+# the material table and Monaghan's coefficients, for the passes with artificial viscosity
+_VISCOSITY = {"mat": "law.table", "alpha": "visc.alpha", "beta": "visc.beta"}
 
 DEFORMATION_STRESS = Pass(
     name="deformation_stress_pass",
@@ -100,7 +102,7 @@ MOMENTUM = Pass(
     Records: pairs Pairs, kern Kernel, law Law (its table), visc Viscosity,
     art ArtificialStress, out Rates (acc_i, visc_power_i).""",
     args=("nb", "Q", "pairs", "kern", "law", "visc", "art", "out"),
-    bind={**_KERNEL, "mat": "law.table", "alpha": "visc.alpha", "beta": "visc.beta",
+    bind={**_KERNEL, **_VISCOSITY,
           "art_eps": "art.eps", "art_n": "art.n", "w_dp": "art.w_dp", "R": "art.R",
           "acc": "out.acc", "visc_power": "out.power"},
     count="nb.shape[0]",
@@ -190,7 +192,7 @@ MLS_STABILIZATION = Pass(
     Stabilization: tensor Q_i, force f_i (N: mls_force_pass adds the stress force and
     divides by m_i), power visc_i.""",
     args=("nb", "sigma", "skip", "pairs", "kern", "law", "visc", "stab_coef", "out"),
-    bind={**_KERNEL, "mat": "law.table", "alpha": "visc.alpha", "beta": "visc.beta",
+    bind={**_KERNEL, **_VISCOSITY,
           "Q_out": "out.tensor", "f_out": "out.force", "visc_power": "out.power"},
     count="nb.shape[0]",
     setup=ml.pair_constants,
@@ -356,7 +358,7 @@ TL_FORCE = Pass(
     distance below 1e-12 h (coincident particles) is floored: its viscous term is zero anyway
     (v_ij . dx = 0).""",
     args=("nb", "skip", "pairs", "kern", "law", "visc", "hg", "dt", "out"),
-    bind={**_KERNEL, "mat": "law.table", "alpha": "visc.alpha", "beta": "visc.beta",
+    bind={**_KERNEL, **_VISCOSITY,
           "stab": "hg.stab", "E": "hg.E", "hg_power": "hg.power", "hg_work": "hg.work",
           "acc": "out.acc", "visc_power": "out.power"},
     count="nb.shape[0]",
