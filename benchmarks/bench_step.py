@@ -24,7 +24,7 @@ def profile(model, state, control, form, solver, dt, steps):
     """Seconds per step of each pass, measured by calling the passes one by one with the
     records the symmetric formulation gives them (sph/formulations/symmetric.py)."""
     from iceload.records import ArtificialStress, Gradients, Pairs, Particles, Rates
-    from iceload.sph import generated_passes as loops
+    from iceload.sph.generated import symmetric as loops
     from iceload.sph.support import fill_support_list
     skip = form.skip_mask(state)
     nl = solver.nlist

@@ -14,9 +14,13 @@ from iceload.sph import drivers, passes
 
 
 def test_the_generated_passes_are_current():
-    """sph/generated_passes.py is generate(passes.PASSES): after a change to a declaration or
-    to a function's parameters, ``python -m iceload.sph.passes`` writes it again."""
-    assert drivers.GENERATED.read_text() == drivers.generate(passes.PASSES)
+    """Each module of sph/generated/ is generate() of its declarations (passes.MODULES), and
+    there is no other: after a change to a declaration or to a function's parameters,
+    ``python -m iceload.sph.passes`` writes them again."""
+    for name, specs in passes.MODULES.items():
+        assert drivers.generated_path(name).read_text() == drivers.generate(specs), name
+    written = {p.stem for p in drivers.GENERATED.glob("*.py")} - {"__init__"}
+    assert written == set(passes.MODULES)
 
 
 @njit(cache=False, inline="always")

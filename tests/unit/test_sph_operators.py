@@ -417,10 +417,10 @@ def test_integer_power_of_the_artificial_stress_matches_pow():
 
 
 def _stabilization(seed, linear):
-    """The crushed ice's zero-energy control (sph.generated_passes.stabilization_pass) on a perturbed
+    """The crushed ice's zero-energy control (sph.generated.symmetric.stabilization_pass) on a perturbed
     cloud: random weights, random (or linear) velocities and a random L."""
     from iceload.records import Kernel, Pairs, Particles, Stabilization
-    from iceload.sph.generated_passes import stabilization_pass
+    from iceload.sph.generated.symmetric import stabilization_pass
     rng = np.random.default_rng(seed)
     dx, h = 0.1, 0.12
     g = np.arange(6) * dx

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..records import Kernel, Pairs
-from .generated_passes import gradient_pass, interpolation_pass
+from .generated.approximations import gradient_pass, interpolation_pass
 
 
 def _pairs(offsets, indices) -> Pairs:

@@ -1,7 +1,8 @@
 """The SPH passes as declarations: which pure functions each pass composes, over which
 neighbour list, reading which records. sph/drivers.py turns them into the compiled functions
-of sph/generated_passes.py (``python -m iceload.sph.passes`` after a change here or in a
-function's parameters; a test checks the generated module is current).
+of the modules in sph/generated/, one per formulation (``python -m iceload.sph.passes`` after
+a change here or in a function's parameters; a test checks the generated modules are
+current).
 
 A pass is one loop over particles i (one thread each, each writing only particle i's
 entries); its sweeps run over the support list (sph/support.py: the neighbours within the
@@ -385,18 +386,24 @@ TL_STRAIN = Pass(
     fastmath=False,
 )
 
-PASSES = (DEFORMATION_STRESS, STABILIZATION, CORRECTED_STRESS, MOMENTUM, ARTIFICIAL_STRESS,
-          MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE, INTERPOLATION, GRADIENT,
-          TL_DEFORMATION, TL_PACK, TL_FORCE, TL_STRAIN)
+# the generated modules (sph/generated/<name>.py), one per formulation, and their passes
+MODULES = {
+    "symmetric": (DEFORMATION_STRESS, STABILIZATION, CORRECTED_STRESS, MOMENTUM,
+                  ARTIFICIAL_STRESS),
+    "mls": (MLS_DEFORMATION, MLS_DENSITY, MLS_STABILIZATION, MLS_FORCE),
+    "total_lagrangian": (TL_DEFORMATION, TL_PACK, TL_FORCE, TL_STRAIN),
+    "approximations": (INTERPOLATION, GRADIENT),
+}
+PASSES = tuple(spec for specs in MODULES.values() for spec in specs)
 
 
 def main() -> int:
-    """Write sph/generated_passes.py from PASSES."""
-    from .drivers import GENERATED, generate
-    GENERATED.write_text(generate(PASSES))
-    print(f"wrote {GENERATED.name}: {len(PASSES)} passes")
+    """Write the modules of sph/generated/ from MODULES."""
+    from .drivers import generate, generated_path
+    for name, specs in MODULES.items():
+        generated_path(name).write_text(generate(specs))
+        print(f"wrote generated/{name}.py: {len(specs)} passes")
     return 0
-
 
 if __name__ == "__main__":
     raise SystemExit(main())

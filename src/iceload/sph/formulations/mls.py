@@ -43,7 +43,7 @@ import numpy as np
 
 from ...constitutive.failure import leaving_sums
 from ...records import Moments, Pairs, Particles, Stabilization
-from ..generated_passes import (mls_deformation_pass, mls_density_pass, mls_force_pass,
+from ..generated.mls import (mls_deformation_pass, mls_density_pass, mls_force_pass,
                                 mls_stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..physics.mls_pairs import MB_WIDTH

@@ -21,7 +21,7 @@ import numpy as np
 
 from ...constitutive.failure import CRUSHED, leaving_sums
 from ...records import ArtificialStress, Gradients, Pairs, Particles, Rates, Stabilization
-from ..generated_passes import (artificial_stress_pass, corrected_stress_pass,
+from ..generated.symmetric import (artificial_stress_pass, corrected_stress_pass,
                                 deformation_stress_pass, momentum_pass, stabilization_pass)
 from ..physics.mls import youngs_modulus
 from ..physics.renormalized import SB_WIDTH

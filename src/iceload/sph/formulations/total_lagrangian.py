@@ -90,7 +90,8 @@ import numpy as np
 from ...constitutive.failure import leaving_sums
 from ...neighbors.verlet import VerletSearch
 from ...records import Hourglass, Pairs, Particles, Rates, Reference, TLFieldsOut
-from ..generated_passes import tl_deformation_pass, tl_force_pass, tl_pack_pass, tl_strain_pass
+from ..generated.total_lagrangian import (tl_deformation_pass, tl_force_pass, tl_pack_pass,
+                                          tl_strain_pass)
 from ..physics.tl_pairs import NB_WIDTH
 from ..physics.total_lagrangian import youngs_modulus
 from ..support import SupportList
