@@ -1,3 +1,9 @@
+import importlib.util
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -32,3 +38,28 @@ def poison_velocity(monkeypatch):
                 state.velocity[particle, 0] = np.nan
         monkeypatch.setattr(SPHSolver, "step", step)
     return arm
+
+
+def pytest_configure(config):
+    """On a run of the whole suite (no paths given), compile the kernels once before the
+    workers start: tests/compile_once.py's groups, each in a process of its own, side by side
+    (with a warm cache each group only loads). An xdist worker, or a run of chosen files,
+    skips this."""
+    if hasattr(config, "workerinput") or config.option.file_or_dir:
+        return
+    script = Path(__file__).with_name("compile_once.py")
+    spec = importlib.util.spec_from_file_location("compile_once", script)
+    compile_once = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(compile_once)
+    t0 = time.perf_counter()
+    procs = {g: subprocess.Popen([sys.executable, str(script), g], stdout=subprocess.PIPE,
+                                 stderr=subprocess.STDOUT, text=True)
+             for g in compile_once.GROUPS}
+    outputs = {g: p.communicate()[0] for g, p in procs.items()}
+    line = (f"kernels compiled once, {len(procs)} groups side by side: "
+            f"{time.perf_counter() - t0:.0f} s")
+    for g, p in procs.items():   # the tests that need these kernels show the failure itself
+        if p.returncode != 0:
+            line += (f"\ncompile group {g} failed (its tests compile for themselves):\n"
+                     + outputs[g][-2000:])
+    print(line, file=sys.stderr, flush=True)

@@ -191,6 +191,7 @@ def test_repeating_the_command_of_a_killed_run_keeps_it_resumable(tmp_path, caps
     files untouched, and the run still resumes; --overwrite is the only way to clear it."""
     out = tmp_path / "r"
     cmd = ["run", "demo", "--quiet", "--out", str(out), "--set", "time.end=0.02",
+           "--set", "ice.spacing=0.25",
            "--set", "time.snapshot_interval=0", "--set", "time.checkpoint_interval=0.002"]
     proc = subprocess.run([sys.executable, "-c", "import sys; from iceload.cli import main; "
                            f"sys.exit(main({cmd + ['--set', 'time.max_steps=40']!r}))"],

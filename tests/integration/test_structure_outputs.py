@@ -21,7 +21,8 @@ def _vtp_cell_array(path, name):
 @pytest.fixture(scope="module")
 def ring_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("ring")
-    case = iceload.load_case("demo-ring", {"time.end": 0.05, "time.snapshot_interval": 0.025,
+    case = iceload.load_case("demo-ring", {"ice.spacing": 0.25, "time.end": 0.1,
+                                           "time.snapshot_interval": 0.025,
                                            "ice.gap": 0.0, "time.ramp": 0.0,
                                            "time.startup": 0.0})
     return out, iceload.run(case, out)
@@ -56,6 +57,7 @@ def test_local_pressure_history(ring_run):
 @pytest.mark.parametrize("method", ["symmetric", "fem"])
 def test_beam_column_run(tmp_path, method):
     case = iceload.load_case("demo", {"structure.model": "beam", "time.end": 0.04,
+                                      "ice.spacing": 0.25,
                                       "ice.gap": 0.0, "time.snapshot_interval": 0.0,
                                       "time.ramp": 0.0, "time.startup": 0.0,
                                       "method.name": method})

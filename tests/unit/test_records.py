@@ -7,14 +7,14 @@ from iceload.constitutive.ice import advance_particle_stress
 from iceload.records import IceFields, Law, Work, Pairs
 
 
-@njit(parallel=True)
+@njit(parallel=True, cache=True)
 def _unpacked_store(rec, out_value):
     a = rec.offsets
     for i in prange(a.shape[0]):
         a[i] = out_value
 
 
-@njit(parallel=True)
+@njit(parallel=True, cache=True)
 def _stress_in_prange(ice, L, law, work):
     for i in prange(ice.sigma.shape[0]):
         advance_particle_stress(i, ice, L[i], 1e-3, 1.0, law, work)
@@ -49,7 +49,7 @@ def test_advance_particle_stress_called_in_prange_writes_every_record_field():
     np.testing.assert_allclose(ice.crush[:, 1], -1e-3)
 
 
-@njit(parallel=True)
+@njit(parallel=True, cache=True)
 def _two_outputs(pts, out):
     x = pts.x
     a = out.acc
