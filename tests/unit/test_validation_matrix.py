@@ -99,3 +99,19 @@ def test_the_sensitivity_table_names_each_run_by_its_one_changed_coefficient():
     assert r["key"] == key and r["value"] == 0.5 and r["default"] == 1.0
     assert r["to_base"] == pytest.approx(1.15)
     assert r["in_se"] == pytest.approx(0.3 / 0.1 / 2 ** 0.5)
+
+
+def test_points_finished_earlier_are_kept_and_a_rerun_replaces_its_point():
+    """The matrix outlives a sitting: the committed points stay, a point run again takes its
+    new run, a run that did not finish replaces nothing, and the rows come in the matrix's
+    order (its first point is h = 0.5 m, w = 0.5 m; its second h = 0.25 m, w = 0.25 m)."""
+    from iceload.studies.validation import merge_points
+    row = lambda h, w, p, src: {"h": h, "w": w, "v": 1.5, "p": p, "from": src}  # noqa: E731
+    kept = [row(0.25, 0.25, 6.0e6, "kept"), row(0.5, 0.5, 7.0e6, "kept"),
+            row(0.5, 4.0, 3.0e6, "kept")]
+    new = [row(0.5, 0.5, 6.5e6, "new"), row(0.5, 4.0, None, "new"),
+           row(0.5, 2.0, None, "new"), row(9.0, 9.0, 1.0e6, "new")]
+    merged = merge_points(kept, new)
+    assert [(t["h"], t["w"], t["from"]) for t in merged] == [
+        (0.5, 0.5, "new"), (0.25, 0.25, "kept"), (0.5, 2.0, "new"), (0.5, 4.0, "kept"),
+        (9.0, 9.0, "new")]

@@ -140,8 +140,31 @@ def table_rows(rows: list[dict]) -> list[dict]:
                     "halves": [h_ / (w * h) for h_ in r["steady_halves"]]
                     if ok and isinstance(r.get("steady_halves"), list) else None,
                     "particles": _num(r.get("particles")), "steps": _num(r.get("steps")),
+                    "particle_steps": (_num(r.get("particles")) or 0.0)
+                    * (_num(r.get("steps")) or 0.0),
                     "wall_s": _num(r.get("wall_time_s"))})
     return out
+
+
+def point_key(t: dict) -> tuple:
+    """A matrix point's identity in a table row: (h, w, v), rounded to a micrometre."""
+    return tuple(round(float(t[k]), 6) for k in ("h", "w", "v"))
+
+
+def merge_points(kept: list[dict], new: list[dict]) -> list[dict]:
+    """The table's rows from points finished earlier (``kept``, the committed points.json)
+    and from the runs at hand (``new``): a point in both takes the new run; the rows in the
+    matrix's order (matrix_points), points outside it after them. A new run that did not
+    finish (no pressure) does not replace a finished one."""
+    by = {point_key(t): t for t in kept}
+    for t in new:
+        if t["p"] is not None or point_key(t) not in by:
+            by[point_key(t)] = t
+    order = [point_key({"h": p["ice.thickness"], "w": p["structure.diameter"],
+                        "v": _speed(p["ice.drift_velocity"])}) for p in matrix_points()]
+    rank = {k: i for i, k in enumerate(order)}
+    return sorted(by.values(), key=lambda t: (rank.get(point_key(t), len(rank)),
+                                              point_key(t)))
 
 
 def _case_value(case: dict, key: str):
@@ -220,7 +243,7 @@ def markdown_table(table: list[dict]) -> list[str]:
              "indep. samples | particle-steps |", "|---" * 13 + "|"]
     ratio = lambda x: "–" if x is None else f"{x:.2f}"  # noqa: E731
     for t in table:
-        work = (t["particles"] or 0) * (t["steps"] or 0)
+        work = t.get("particle_steps") or (t["particles"] or 0) * (t["steps"] or 0)
         samples = "–" if t["samples"] is None else f"{t['samples']:.0f}"
         halves = "–" if not t["halves"] else " / ".join(mpa(x) for x in t["halves"])
         lines.append(f"| {t['h']:g} | {t['w']:g} | {t['ratio']:g} | {t['v']:g} | "
