@@ -331,6 +331,24 @@ def test_the_thread_count_changes_no_bit(tmp_path, monkeypatch):
     _same_outputs(tmp_path / "one", tmp_path / "auto")
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["symmetric", "mls", "total_lagrangian"])
+def test_compiled_in_the_process_or_loaded_from_the_cache_the_same_bits(method, tmp_path):
+    """A resumed run usually loads its kernels from Numba's cache, the run it continues may
+    have compiled them: both must compute the same bits. Two processes on one fresh cache
+    folder, the first compiling every kernel, the second loading them, write the same rows."""
+    case = {"ice.spacing": 0.25, "time.end": 0.06, "time.ramp": 0.0, "time.output_interval": 5e-4,
+            "time.snapshot_interval": 0.0, "method.name": method}
+    script = ("import sys, iceload; from iceload.simulation.runner import run_case; "
+              f"run_case(iceload.load_case('demo', {case!r}), sys.argv[1], threads=1)")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    for name in ("compiled", "loaded"):
+        proc = subprocess.run([sys.executable, "-c", script, str(tmp_path / name)], env=env,
+                              capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+    _same_outputs(tmp_path / "compiled", tmp_path / "loaded")
+
+
 def _flip_byte(path, dataset, index=3):
     """Flip one byte inside ``dataset``'s stored data (contiguous: its file offset)."""
     import h5py
