@@ -5,6 +5,9 @@ Buoyancy (environment.water): rho_w |g| V_sub / m upward, V_sub the part of the 
 cell below z = 0. Boundary-band particles keep the prescribed drift velocity; the force that
 holds them does the work -(f_int + f_contact) . v, counted as external work, and so does the
 kinetic energy the drive gives them when it changes their velocity (the start-up ramp).
+In water the drive prescribes the horizontal velocity only: the band's vertical velocity is
+that of a free particle (its internal and contact forces, weight and buoyancy), so a floating
+sheet is free to heave and bend up to its edges.
 """
 from __future__ import annotations
 
@@ -38,25 +41,33 @@ def kick(v, x, acc_int, f_contact, mass, boundary, drift, env, half_dt, power_af
         b = 0.0
         if water:
             b = water_density * (-gravity[2]) * cell_volume * _submerged_fraction(x[i, 2], dx) / m
+        held = 3
         if boundary[i]:
-            # the drive sets the band's velocity: the kinetic energy that takes (a ramp) is
-            # external work too, booked as a power over this half step
-            dke = 0.5 * m * (drift[0] ** 2 + drift[1] ** 2 + drift[2] ** 2
-                             - v[i, 0] ** 2 - v[i, 1] ** 2 - v[i, 2] ** 2)
-            v[i, 0] = drift[0]
-            v[i, 1] = drift[1]
-            v[i, 2] = drift[2]
+            # the drive sets the band's velocity (in water its horizontal part only): the
+            # kinetic energy that takes (a ramp) is external work too, booked as a power over
+            # this half step
+            if water:
+                held = 2
+                dke = 0.5 * m * (drift[0] ** 2 + drift[1] ** 2 - v[i, 0] ** 2 - v[i, 1] ** 2)
+            else:
+                dke = 0.5 * m * (drift[0] ** 2 + drift[1] ** 2 + drift[2] ** 2
+                                 - v[i, 0] ** 2 - v[i, 1] ** 2 - v[i, 2] ** 2)
+            for a in range(held):
+                v[i, a] = drift[a]
             pe = dke / half_dt if half_dt > 0.0 else 0.0
             pc = 0.0
-            for a in range(3):
+            for a in range(held):
                 pe -= (m * acc_int[i, a] + f_contact[i, a]) * v[i, a]
                 pc += f_contact[i, a] * v[i, a]
-            p_ext[i] = pe
-            p_contact[i] = pc
-            continue
-        pe = 0.0
-        pc = 0.0
-        for a in range(3):
+            if held == 3:
+                p_ext[i] = pe
+                p_contact[i] = pc
+                continue
+        else:
+            pe = 0.0
+            pc = 0.0
+            held = 0
+        for a in range(held, 3):
             ga = gravity[a] + (b if a == 2 else 0.0)
             acc = acc_int[i, a] + f_contact[i, a] / m + ga
             if not power_after:

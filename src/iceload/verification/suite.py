@@ -11,6 +11,7 @@ import numpy as np
 
 from .beams import ice_cantilever, oscillating_plate, three_point_bending
 from .common import Check
+from .floating import floating_beam, floating_sheet
 from .impact import bar_checks
 from ..config.methods import VERIFIED_METHODS
 from .indentation import indentation_checks, rate_checks
@@ -31,6 +32,8 @@ CASES = [
                                                   n_width=2)]),
     ("indentation", lambda m, q: indentation_checks(m, dx=0.05 if q else 0.025)),
     ("rate", lambda m, q: rate_checks(m, dx=0.1 if q else 0.05)),
+    ("floating", lambda m, q: floating_sheet(m, dx=0.125 if q else 0.0625)
+     + [floating_beam(m, dx=0.0625 if q else 0.05, b=0.125 if q else 0.1)]),
 ]
 
 
