@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from iceload.verification.floating import (floating_beam, floating_sheet, heave_period,
-                                           hetenyi_centre)
+from iceload.verification.floating import (floating_beam, floating_cantilever, floating_sheet,
+                                           heave_period, hetenyi_centre)
 from iceload.verification.suite import available_methods
 
 
@@ -45,4 +45,12 @@ def test_floating_sheet_every_method(method):
 @pytest.mark.parametrize("method", available_methods())
 def test_floating_beam_against_hetenyi(method):
     check = floating_beam(method, dx=0.0625, b=0.125)
+    assert check.passed, (check.computed, check.expected, check.note)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", available_methods())
+def test_floating_cantilever_breaks_at_its_root(method, tmp_path):
+    # 16 particles through the depth, as three-point bending (8 give +17 %, symmetric)
+    check = floating_cantilever(method, dx=0.03125, out_dir=tmp_path)
     assert check.passed, (check.computed, check.expected, check.note)

@@ -66,7 +66,8 @@ class Model:
     position0: np.ndarray        # (N, 3) reference positions
     mass: np.ndarray             # (N,) kg (per metre of depth in 2D)
     density0: float              # kg/m^3
-    boundary: np.ndarray         # (N,) uint8: velocity prescribed
+    boundary: np.ndarray         # (N,) uint8: velocity prescribed (1: the drive band,
+    #                              horizontal only in water; 2: all three components)
     material: IceMaterial        # the sheet's own (materials[0]): the global coefficients
     material_table: np.ndarray   # (n_materials, n_columns): the packed IceMaterial of each
     material_ids: np.ndarray     # (N,) uint8: each point's row of material_table

@@ -7,7 +7,8 @@ holds them does the work -(f_int + f_contact) . v, counted as external work, and
 kinetic energy the drive gives them when it changes their velocity (the start-up ramp).
 In water the drive prescribes the horizontal velocity only: the band's vertical velocity is
 that of a free particle (its internal and contact forces, weight and buoyancy), so a floating
-sheet is free to heave and bend up to its edges.
+sheet is free to heave and bend up to its edges. A point flagged CLAMP (2) rather than 1
+is held in all three components in water too (a clamped root; the builder's band is 1).
 """
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ import math
 
 import numpy as np
 from numba import njit, prange
+
+
+DRIVE, CLAMP = 1, 2            # the values of Model.boundary that the kick holds
 
 
 @njit(cache=True, inline="always")
@@ -46,7 +50,7 @@ def kick(v, x, acc_int, f_contact, mass, boundary, drift, env, half_dt, power_af
             # the drive sets the band's velocity (in water its horizontal part only): the
             # kinetic energy that takes (a ramp) is external work too, booked as a power over
             # this half step
-            if water:
+            if water and boundary[i] != CLAMP:
                 held = 2
                 dke = 0.5 * m * (drift[0] ** 2 + drift[1] ** 2 - v[i, 0] ** 2 - v[i, 1] ** 2)
             else:

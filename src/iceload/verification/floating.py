@@ -139,3 +139,73 @@ def floating_beam(method="symmetric", dx=0.125, h=0.5, b=0.5, E=1.0e6, load_dens
                  f"load {P:.0f} N over {2 * c:g} m; mean over {periods} heave periods; "
                  f"failed {float(state.failed.mean()):.1%}",
                  {"time": t, "deflection": w})
+
+
+def floating_cantilever(method="symmetric", dx=0.0625, h=0.5, L=1.0, E=1.0e8,
+                        sigma_f=0.5e6, speed=0.02, out_dir=None):
+    """A floating cantilever (h deep, 2 particles wide, free length L short against 1/beta),
+    clamped at its root (held in all three components), pushed down near its tip by a rigid
+    block moving at ``speed``: its root's top fibre fails (principal stress sigma_f) when the
+    load P reaches sigma_f b h^2 / (6 a), a the block's centre's distance from the root (the
+    beam formula; the water's support k w(x) under the deflected beam, w = P x^2 (3a - x) /
+    (6 E I), lowers the root moment by about 0.37 (beta a)^4, 0.1 % here, by hand)."""
+    import tempfile
+    from pathlib import Path
+
+    import trimesh
+
+    from ..simulation.coupler import Coupler
+    from .beams import _clamped_beam
+
+    n_len, n_d = int(round(L / dx)), int(round(h / dx))
+    L, h, b = n_len * dx, n_d * dx, 2 * dx
+    pos, clamp, xc = _clamped_beam(n_len, max(3, n_len // 4), n_d, 2, dx, 3)
+    # _clamped_beam lays the depth along y: turn it into z, floating at its draft
+    pos = pos[:, [0, 2, 1]]
+    pos[:, 2] += -RHO_I / RHO_W * h - pos[:, 2].min() + 0.5 * dx
+    # the clamp's face: half a spacing before the first free row's centres
+    root_x = pos[:, 0].min() + (max(3, n_len // 4) - 0.5) * dx
+    pad = 4 * dx
+    a = L - 0.5 * pad
+    case_r = base_case(method, {"ice.spacing": dx})
+    r_c = case_r.contact.thickness * dx
+    # (a block taller than the ice: the mesh check wants a structure no smaller than h)
+    block = trimesh.creation.box(extents=[pad, 4.0 * b, 1.2 * h])
+    block.apply_translation([root_x + L - 0.5 * pad, 0.0,
+                             pos[:, 2].max() + r_c + 1e-4 + 0.6 * h])
+    folder = Path(out_dir or tempfile.mkdtemp(prefix="iceload-cantilever-"))
+    path = folder / "block.stl"
+    block.export(path)
+    case = base_case(method, {**FLOATING, "ice.spacing": dx, "ice.thickness": h,
+                              "ice.material.youngs_modulus": E,
+                              "ice.failure.max_principal_stress": sigma_f,
+                              "method.failed_particles": "zero_stress",
+                              "structure.shape": "mesh", "structure.mesh.file": str(path),
+                              "structure.motion.velocity": [0.0, 0.0, -speed]})
+    model, state, control, solver, dt = make_solver(case, pos, 2 * clamp, np.zeros_like(pos))
+    coupler = Coupler(solver, solver.structure, control)
+    expected = sigma_f * b * h * h / (6.0 * a)
+    k = RHO_W * G * b
+    beta = (k / (4.0 * E * b * h ** 3 / 12.0)) ** 0.25
+    t, fz = [], []
+    first = np.nan
+    where = np.nan
+    t_end = 3.0 * expected * a ** 3 / (3.0 * E * b * h ** 3 / 12.0) / speed
+    while state.t < t_end:
+        coupler.step(state, dt)
+        t.append(state.t)
+        fz.append(abs(solver.structure.reaction(state)[2]))
+        if np.isnan(first) and state.failed.any():
+            # the first failure anywhere, the clamped points included (where: its distance
+            # from the clamp's face, negative inside the clamp)
+            n_avg = max(1, int(round(1.0e-3 / dt)))
+            first = float(np.mean(fz[-n_avg:]))
+            x_failed = pos[state.failed != 0, 0] - root_x
+            where = float(x_failed[np.argmin(np.abs(x_failed))])
+    return Check("floating cantilever (3D)", method, "load at first failure (N)", first,
+                 expected, 0.15,
+                 f"dx = {dx} m ({n_d} particles through the depth), L = {L:g} m, "
+                 f"beta L = {beta * L:.2f}, E = {E:g} Pa, sigma_f = {sigma_f:g} Pa, pushed "
+                 f"{speed} m/s; first failure {where:.3f} m from the root; peak load "
+                 f"{max(fz) if fz else np.nan:.4g} N; failed {state.failed.mean():.1%}",
+                 {"time": np.array(t), "block_force": np.array(fz)})

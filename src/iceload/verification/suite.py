@@ -11,7 +11,7 @@ import numpy as np
 
 from .beams import ice_cantilever, oscillating_plate, three_point_bending
 from .common import Check
-from .floating import floating_beam, floating_sheet
+from .floating import floating_beam, floating_cantilever, floating_sheet
 from .impact import bar_checks
 from ..config.methods import VERIFIED_METHODS
 from .indentation import indentation_checks, rate_checks
@@ -33,7 +33,8 @@ CASES = [
     ("indentation", lambda m, q: indentation_checks(m, dx=0.05 if q else 0.025)),
     ("rate", lambda m, q: rate_checks(m, dx=0.1 if q else 0.05)),
     ("floating", lambda m, q: floating_sheet(m, dx=0.125 if q else 0.0625)
-     + [floating_beam(m, dx=0.0625 if q else 0.05, b=0.125 if q else 0.1)]),
+     + [floating_beam(m, dx=0.0625 if q else 0.05, b=0.125 if q else 0.1),
+        floating_cantilever(m, dx=0.03125 if q else 0.025)]),
 ]
 
 
