@@ -1,5 +1,6 @@
 """Floating ice against closed forms: a sheet at rest at its hydrostatic draft, its heave
-period, and a floating beam bent by a load against Hetenyi's beam on an elastic foundation.
+period, a floating beam bent by a load against Hetenyi's beam on an elastic foundation, and a
+short floating cantilever that breaks at its root when the beam formula says.
 
 The sheets are of a soft test material (E of a few MPa): buoyancy and bending on water do
 not depend on E in the closed forms except through the characteristic length, and a soft
@@ -159,7 +160,7 @@ def floating_cantilever(method="symmetric", dx=0.0625, h=0.5, L=1.0, E=1.0e8,
 
     n_len, n_d = int(round(L / dx)), int(round(h / dx))
     L, h, b = n_len * dx, n_d * dx, 2 * dx
-    pos, clamp, xc = _clamped_beam(n_len, max(3, n_len // 4), n_d, 2, dx, 3)
+    pos, clamp, _ = _clamped_beam(n_len, max(3, n_len // 4), n_d, 2, dx, 3)
     # _clamped_beam lays the depth along y: turn it into z, floating at its draft
     pos = pos[:, [0, 2, 1]]
     pos[:, 2] += -RHO_I / RHO_W * h - pos[:, 2].min() + 0.5 * dx
@@ -190,6 +191,7 @@ def floating_cantilever(method="symmetric", dx=0.0625, h=0.5, L=1.0, E=1.0e8,
     t, fz = [], []
     first = np.nan
     where = np.nan
+    # three times as long as the block takes to the tip deflection of the expected load
     t_end = 3.0 * expected * a ** 3 / (3.0 * E * b * h ** 3 / 12.0) / speed
     while state.t < t_end:
         coupler.step(state, dt)
@@ -202,6 +204,8 @@ def floating_cantilever(method="symmetric", dx=0.0625, h=0.5, L=1.0, E=1.0e8,
             first = float(np.mean(fz[-n_avg:]))
             x_failed = pos[state.failed != 0, 0] - root_x
             where = float(x_failed[np.argmin(np.abs(x_failed))])
+    if not abs(where) <= 2.0 * dx:
+        first = np.nan            # it did not break at its root: the check fails
     return Check("floating cantilever (3D)", method, "load at first failure (N)", first,
                  expected, 0.15,
                  f"dx = {dx} m ({n_d} particles through the depth), L = {L:g} m, "
