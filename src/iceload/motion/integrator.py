@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit, prange
 
 
-DRIVE, CLAMP = 1, 2            # the values of Model.boundary that the kick holds
+CLAMP = 2          # a Model.boundary value held in all three components (the band is 1)
 
 
 @njit(cache=True, inline="always")

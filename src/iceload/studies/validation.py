@@ -243,7 +243,7 @@ def markdown_table(table: list[dict]) -> list[str]:
              "indep. samples | particle-steps |", "|---" * 13 + "|"]
     ratio = lambda x: "–" if x is None else f"{x:.2f}"  # noqa: E731
     for t in table:
-        work = t.get("particle_steps") or (t["particles"] or 0) * (t["steps"] or 0)
+        work = t["particle_steps"]
         samples = "–" if t["samples"] is None else f"{t['samples']:.0f}"
         halves = "–" if not t["halves"] else " / ".join(mpa(x) for x in t["halves"])
         lines.append(f"| {t['h']:g} | {t['w']:g} | {t['ratio']:g} | {t['v']:g} | "

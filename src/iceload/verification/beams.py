@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from .common import Check, base_case, lattice, make_solver, period_from_crossings
+from .common import (Check, base_case, lattice, make_solver, period_from_crossings,
+                     recent_mean, run_recording)
 
 KL = 1.875104069
 
@@ -108,12 +109,9 @@ def ice_cantilever(method="symmetric", dx=0.025, periods=1.5, vf=2e-4, n_width=N
 
 
 def _record(solver, state, control, dt, t_end, idx, comp):
-    t, y = [], []
-    while state.t < t_end:
-        solver.step(state, control, dt)
-        t.append(state.t)
-        y.append(state.position[idx, comp].mean())
-    return np.array(t), np.array(y) - y[0]
+    t, y = run_recording(solver, state, control, dt, t_end,
+                         lambda s: s.position[idx, comp].mean())
+    return t, y - y[0]
 
 
 def three_point_bending(method="symmetric", dx=0.0125, speed=0.02, t_end=0.045, out_dir=None,
@@ -170,8 +168,7 @@ def three_point_bending(method="symmetric", dx=0.0125, speed=0.02, t_end=0.045, 
             # the outer fibre reached sigma_f: the beam breaks. The reaction carries the
             # rattle of the penalty supports (~1 kHz, +-8 %), so the load at failure is its
             # mean over the last millisecond, as the runner filters loads.
-            n_avg = max(1, int(round(1.0e-3 / dt)))
-            first_failure = float(np.mean(fz[-n_avg:]))
+            first_failure = recent_mean(fz, dt)
     t, fz = np.array(t), np.array(fz)
     expected = 2.0 * sigma_f * b * d * d / (3.0 * S)
     return Check("three-point bending (3D)", method, "load at first failure (N)",

@@ -56,6 +56,23 @@ def lattice(n, spacing, origin=(0.0, 0.0, 0.0)):
     return np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
 
 
+def run_recording(solver, state, control, dt, t_end, record):
+    """Step until the state's time reaches t_end, recording ``record(state)`` after each
+    step; returns the times and the records as arrays."""
+    t, y = [], []
+    while state.t < t_end:
+        solver.step(state, control, dt)
+        t.append(state.t)
+        y.append(record(state))
+    return np.array(t), np.array(y)
+
+
+def recent_mean(values, dt, span=1.0e-3) -> float:
+    """The mean of a per-step history over its last ``span`` seconds (a load at failure read
+    through the rattle of penalty contact, as the runner filters loads)."""
+    return float(np.mean(values[-max(1, int(round(span / dt))):]))
+
+
 def period_from_crossings(t, y):
     """Mean period from the upward and downward zero crossings of y(t) - mean(y)."""
     y = y - 0.5 * (y.max() + y.min())

@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from .common import Check, base_case, lattice, make_solver, period_from_crossings
+from .common import (Check, base_case, lattice, make_solver, period_from_crossings,
+                     recent_mean, run_recording)
 
 RHO_I, RHO_W, G = 900.0, 1025.0, 9.81
 FLOATING = {"environment.gravity": G, "environment.water": True,
@@ -51,15 +52,6 @@ def _band(pos, dx, layers=2):
             | (pos[:, 1] > hi[1] - edge)).astype(np.uint8)
 
 
-def _run(solver, state, control, dt, t_end, record):
-    t, y = [], []
-    while state.t < t_end - 0.5 * dt:
-        solver.step(state, control, dt)
-        t.append(state.t)
-        y.append(record(state))
-    return np.array(t), np.array(y)
-
-
 def floating_sheet(method="symmetric", dx=0.125, h=0.5, side=1.5, E=4.0e6, lift=0.03):
     """A sheet held horizontally on three edges by a drive band at rest, floating: started at
     its draft it stays there (the mean heave over 1 s within 1 mm, the draft within 1 %);
@@ -75,7 +67,7 @@ def floating_sheet(method="symmetric", dx=0.125, h=0.5, side=1.5, E=4.0e6, lift=
     model, state, control, solver, dt = make_solver(case, pos, _band(pos, dx),
                                                     np.zeros_like(pos))
     bottom = pos[:, 2] < pos[:, 2].min() + 0.5 * dx
-    t, z = _run(solver, state, control, dt, 1.0,
+    t, z = run_recording(solver, state, control, dt, 1.0 - 0.5 * dt,
                 lambda s: (s.position[:, 2].mean(), s.position[bottom, 2].mean()))
     note = (f"dx = {dx} m ({n[2]} points through {h} m), {model.num_particles} points, "
             f"E = {E:g} Pa, drive band on three edges")
@@ -90,7 +82,7 @@ def floating_sheet(method="symmetric", dx=0.125, h=0.5, side=1.5, E=4.0e6, lift=
     band = _band(pos, dx)
     model, state, control, solver, dt = make_solver(case, pos, band, np.zeros_like(pos))
     held = band.astype(bool)
-    t, z = _run(solver, state, control, dt, 2.25 * T,
+    t, z = run_recording(solver, state, control, dt, 2.25 * T - 0.5 * dt,
                 lambda s: (s.position[:, 2].mean(), s.position[held, 2].mean()))
     checks.append(Check("floating sheet heave (3D)", method, "heave period (s)",
                         period_from_crossings(t, z[:, 0]), T, 0.01,
@@ -131,7 +123,7 @@ def floating_beam(method="symmetric", dx=0.125, h=0.5, b=0.5, E=1.0e6, load_dens
     under = loaded & top
     z0 = pos[under, 2].mean()
     T = heave_period(h)
-    t, w = _run(solver, state, control, dt, periods * T,
+    t, w = run_recording(solver, state, control, dt, periods * T - 0.5 * dt,
                 lambda s: z0 - s.position[under, 2].mean())
     return Check("floating beam (3D)", method, "static deflection (m)", float(w.mean()),
                  expected, 0.10,
@@ -200,8 +192,7 @@ def floating_cantilever(method="symmetric", dx=0.0625, h=0.5, L=1.0, E=1.0e8,
         if np.isnan(first) and state.failed.any():
             # the first failure anywhere, the clamped points included (where: its distance
             # from the clamp's face, negative inside the clamp)
-            n_avg = max(1, int(round(1.0e-3 / dt)))
-            first = float(np.mean(fz[-n_avg:]))
+            first = recent_mean(fz, dt)
             x_failed = pos[state.failed != 0, 0] - root_x
             where = float(x_failed[np.argmin(np.abs(x_failed))])
     if not abs(where) <= 2.0 * dx:
